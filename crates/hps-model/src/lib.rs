@@ -1,0 +1,19 @@
+//! The hps vehicle model: the vehicle description read from JSON
+//! ([`vehicle`]), the valve law ([`valve`]) and the compiled nonlinear model
+//! with its state layout and right-hand side ([`model`]).
+//!
+//! Physics: `shared/MODEL.md` §1–3.7. Everything is SI. This crate does no
+//! file or terminal IO: the CLI reads the file and hands the text over.
+
+pub mod model;
+pub mod valve;
+pub mod vehicle;
+
+pub use model::{AxleParams, ConductorParams, Internals, Model, ModelError, StateLayout, UnitParams};
+pub use valve::ValveLaw;
+pub use vehicle::{Vehicle, VehicleError};
+
+/// Gravitational acceleration, m/s².
+pub const G: f64 = 9.81;
+/// Atmospheric pressure, Pa.
+pub const P_ATM: f64 = 101_325.0;

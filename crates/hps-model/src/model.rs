@@ -1,0 +1,700 @@
+//! The compiled model: parameters derived from a [`Vehicle`] at its design
+//! point (MODEL.md §3.7), the state layout (§3.6) and the nonlinear right-hand
+//! side `ẋ = f(x, z_r, ż_r)` (§3.1–3.5).
+//!
+//! All states are perturbations from the static equilibrium, so `x = 0` with
+//! zero road input is the equilibrium. Absolute quantities (gas pressure,
+//! tyre force for lift-off) are rebuilt from the static values.
+
+use crate::valve::ValveLaw;
+use crate::vehicle::{Vehicle, VehicleError};
+use crate::{G, P_ATM};
+
+/// Parameters of one axle (per side), SI.
+#[derive(Clone, Debug)]
+pub struct AxleParams {
+    pub name: String,
+    /// Position behind the front axle, m.
+    pub x: f64,
+    /// Lever arm `x_G − x`, m (positive forward of the centre of gravity).
+    pub lever: f64,
+    /// Unsprung mass, kg.
+    pub m_u: f64,
+    /// Tyre stiffness, N/m.
+    pub k_t: f64,
+    /// Tyre damping, N s/m.
+    pub c_t: f64,
+    /// Static tyre force, N.
+    pub f_t0: f64,
+    /// Index of the HP unit on this axle.
+    pub unit: usize,
+}
+
+/// Parameters of one hydro-pneumatic unit, SI.
+#[derive(Clone, Debug)]
+pub struct UnitParams {
+    pub name: String,
+    /// Index of the axle it carries.
+    pub axle: usize,
+    /// Piston area A_p, m².
+    pub area: f64,
+    /// Static gas volume V30, m³.
+    pub v30: f64,
+    /// Static absolute gas pressure P30, Pa.
+    pub p30: f64,
+    /// Static gauge pressure of oil volume 1, P1_0, Pa.
+    pub p10: f64,
+    /// Static strut force F_0 = F_t0 − m_u g, N.
+    pub f0: f64,
+    /// Polytropic index κ.
+    pub kappa: f64,
+    /// Valve and floating-piston friction law from volume 1 to volume 2.
+    pub valve: ValveLaw,
+    /// Floating piston mass, kg.
+    pub fp_mass: f64,
+    /// Seal friction level, N, and smoothing velocity, m/s.
+    pub seal_force: f64,
+    pub seal_velocity: f64,
+    /// Stroke range [rebound, compression], m, if limited.
+    pub stroke_limits: Option<[f64; 2]>,
+}
+
+impl UnitParams {
+    /// Gas stiffness of the unit alone, dF/dδ = κ P30 A_p² / V30, N/m.
+    pub fn gas_stiffness(&self) -> f64 {
+        self.kappa * self.p30 * self.area * self.area / self.v30
+    }
+    /// dP3/dΔV_g at the static point, Pa/m³.
+    pub fn gas_pressure_slope(&self) -> f64 {
+        self.kappa * self.p30 / self.v30
+    }
+    /// Absolute gas pressure for a gas volume reduction `dv` (m³), Pa.
+    /// `None` if the gas volume is used up (`dv ≥ V30`).
+    pub fn gas_pressure(&self, dv: f64) -> Option<f64> {
+        let rem = self.v30 - dv;
+        (rem > 0.0).then(|| self.p30 * (self.v30 / rem).powf(self.kappa))
+    }
+    /// Floating-piston inertia seen as a pressure per valve-flow rate, M_fp/A_p², Pa s²/m³.
+    pub fn fp_inertance(&self) -> f64 {
+        self.fp_mass / (self.area * self.area)
+    }
+    /// Smoothed seal friction force for stroke velocity `v` (m/s), N; it opposes
+    /// the relative motion, so it adds to the strut force in compression.
+    pub fn seal_friction(&self, v: f64) -> f64 {
+        if self.seal_force == 0.0 {
+            0.0
+        } else {
+            self.seal_force * (v / self.seal_velocity).tanh()
+        }
+    }
+}
+
+/// Parameters of one conductor, SI.
+#[derive(Clone, Debug)]
+pub struct ConductorParams {
+    pub name: String,
+    pub from: usize,
+    pub to: usize,
+    pub diameter: f64,
+    pub length: f64,
+    /// Hagen–Poiseuille conductance G_c = π d⁴ / (128 μ L), m³/(s Pa).
+    pub conductance: f64,
+    /// Line inertance ρ L / (π d²/4), Pa s²/m³ (0 when the option is off).
+    pub inertance: f64,
+    /// True when the flow q_c is a state: inertance on, or a floating piston
+    /// with mass at either end (its inertia makes the flow differential).
+    pub flow_state: bool,
+}
+
+/// Where each quantity sits in the state vector (MODEL.md §3.6):
+/// `[z, θ, z_u(n), V_c(n_c), ż, θ̇, ż_u(n), q_c(flow-state conductors)]`.
+#[derive(Clone, Debug)]
+pub struct StateLayout {
+    pub n_axles: usize,
+    pub n_conductors: usize,
+    /// Conductors whose flow is a state, in conductor order.
+    pub flow_states: Vec<usize>,
+}
+
+impl StateLayout {
+    /// Number of mechanical coordinates (z, θ, z_u…).
+    pub fn n_mech(&self) -> usize {
+        2 + self.n_axles
+    }
+    /// Number of coordinates (mechanical plus conductor volumes).
+    pub fn n_coords(&self) -> usize {
+        self.n_mech() + self.n_conductors
+    }
+    /// Number of velocity states (mechanical plus flow-state conductors).
+    pub fn n_velocities(&self) -> usize {
+        self.n_mech() + self.flow_states.len()
+    }
+    pub fn len(&self) -> usize {
+        self.n_coords() + self.n_velocities()
+    }
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+    pub const Z: usize = 0;
+    pub const THETA: usize = 1;
+    pub fn z_u(&self, axle: usize) -> usize {
+        2 + axle
+    }
+    pub fn volume(&self, conductor: usize) -> usize {
+        self.n_mech() + conductor
+    }
+    /// Index of the velocity of coordinate `k` (< n_mech), or of a flow state.
+    pub fn velocity_of_mech(&self, k: usize) -> usize {
+        self.n_coords() + k
+    }
+    pub fn flow(&self, conductor: usize) -> Option<usize> {
+        self.flow_states.iter().position(|&c| c == conductor).map(|i| self.n_coords() + self.n_mech() + i)
+    }
+}
+
+/// The model compiled from a vehicle at its design point.
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub vehicle: Vehicle,
+    pub axles: Vec<AxleParams>,
+    pub units: Vec<UnitParams>,
+    pub conductors: Vec<ConductorParams>,
+    /// Sprung mass, kg.
+    pub body_mass: f64,
+    /// Pitch inertia about G, kg m².
+    pub pitch_inertia: f64,
+    /// Centre of gravity behind the front axle, m.
+    pub x_g: f64,
+    /// Oil density, kg/m³, and viscosity, Pa s.
+    pub rho: f64,
+    pub mu: f64,
+    pub layout: StateLayout,
+    /// True when any floating piston has mass (mass-matrix form).
+    coupled_inertia: bool,
+}
+
+/// A failure of the right-hand side at a given state.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum ModelError {
+    #[error("gas volume of unit {unit} used up: reduction {dv:.6e} m^3 >= V30 {v30:.6e} m^3 (the unit bottoms out)")]
+    GasExhausted { unit: String, dv: f64, v30: f64 },
+    #[error("the mass matrix is singular (parallel conductors without inertance next to a massive floating piston?)")]
+    SingularMass,
+    #[error("input length {got} does not match the {expected} axles")]
+    InputLength { got: usize, expected: usize },
+}
+
+/// Values of every internal variable at one state, in SI (absolute where
+/// the name says so, else as used by the laws).
+#[derive(Clone, Debug, Default)]
+pub struct Internals {
+    /// Stroke δ per unit (compression positive), m.
+    pub stroke: Vec<f64>,
+    /// Stroke velocity per unit, m/s.
+    pub stroke_rate: Vec<f64>,
+    /// Gas volume reduction ΔV_g per unit, m³.
+    pub gas_dv: Vec<f64>,
+    /// Absolute gas pressure P3 per unit, Pa.
+    pub p3_abs: Vec<f64>,
+    /// Gauge pressure of oil volume 1, P1, per unit, Pa.
+    pub p1: Vec<f64>,
+    /// Valve flow from volume 1 to volume 2 per unit, m³/s.
+    pub valve_flow: Vec<f64>,
+    /// Strut force on the body per unit, N (absolute, includes static load).
+    pub strut_force: Vec<f64>,
+    /// Tyre force per axle, N (absolute, ≥ 0).
+    pub tyre_force: Vec<f64>,
+    /// True for an axle whose tyre has lifted off (force clipped to 0).
+    pub lifted_off: Vec<bool>,
+    /// Flow per conductor from `from` to `to`, m³/s.
+    pub conductor_flow: Vec<f64>,
+    /// Valve-flow rate of change per unit (only where a floating piston has mass), m³/s².
+    valve_flow_rate: Vec<f64>,
+    /// Generalised accelerations (n_mech + flow states).
+    acc: Vec<f64>,
+    /// Newton scratch and warm start for the algebraic conductor flows.
+    guess: Vec<f64>,
+}
+
+impl Model {
+    /// Compiles a validated vehicle at its design point (MODEL.md §3.7): the
+    /// CG from moment balance, static pressures from the strut loads, and a
+    /// check that units joined by a conductor have equal static pressure.
+    pub fn new(vehicle: &Vehicle) -> Result<Model, VehicleError> {
+        vehicle.validate()?;
+        let rho = vehicle.oil.density_kg_per_m3;
+        let mu = vehicle.oil.viscosity_pa_s;
+        let unit_of_axle: Vec<usize> = (0..vehicle.axles.len())
+            .map(|ai| vehicle.units.iter().position(|u| u.axle == vehicle.axles[ai].name).expect("validated"))
+            .collect();
+        let strut0: Vec<f64> = vehicle
+            .axles
+            .iter()
+            .map(|a| (a.static_load_kg - a.unsprung_mass_kg) * G)
+            .collect();
+        let total_strut: f64 = strut0.iter().sum();
+        let x_g = vehicle.axles.iter().zip(&strut0).map(|(a, f)| a.position_m * f).sum::<f64>() / total_strut;
+        let body_mass = vehicle.axles.iter().map(|a| a.static_load_kg - a.unsprung_mass_kg).sum::<f64>();
+        let axles: Vec<AxleParams> = vehicle
+            .axles
+            .iter()
+            .enumerate()
+            .map(|(i, a)| AxleParams {
+                name: a.name.clone(),
+                x: a.position_m,
+                lever: x_g - a.position_m,
+                m_u: a.unsprung_mass_kg,
+                k_t: a.tyre.stiffness_n_per_m,
+                c_t: a.tyre.damping_n_s_per_m,
+                f_t0: a.static_load_kg * G,
+                unit: unit_of_axle[i],
+            })
+            .collect();
+        let units: Vec<UnitParams> = vehicle
+            .units
+            .iter()
+            .map(|u| {
+                let ai = vehicle.axle_index(&u.axle).expect("validated");
+                let f0 = strut0[ai];
+                let area = u.piston_area_m2;
+                let p10 = f0 / area;
+                let fp_mass = u.floating_piston.mass_kg;
+                UnitParams {
+                    name: u.name.clone(),
+                    axle: ai,
+                    area,
+                    v30: u.gas_volume_m3,
+                    // (4) at rest: the gas also carries the floating piston's weight.
+                    p30: p10 + P_ATM + fp_mass * G / area,
+                    p10,
+                    f0,
+                    kappa: u.polytropic_index,
+                    valve: ValveLaw::new(&u.valve, area, &u.floating_piston.friction, rho, mu),
+                    fp_mass,
+                    seal_force: u.seal_friction.force_n,
+                    seal_velocity: u.seal_friction.smoothing_velocity_m_per_s,
+                    stroke_limits: u.stroke_limits_m,
+                }
+            })
+            .collect();
+        let mut conductors = Vec::new();
+        for c in &vehicle.conductors {
+            let from = vehicle.unit_index(&c.from).expect("validated");
+            let to = vehicle.unit_index(&c.to).expect("validated");
+            let (pa, pb) = (units[from].p10, units[to].p10);
+            if (pa - pb).abs() > 1e-6 * pa.abs().max(pb.abs()) {
+                return Err(VehicleError::UnequalPressure {
+                    conductor: c.name.clone(),
+                    a: c.from.clone(),
+                    b: c.to.clone(),
+                    pa,
+                    pb,
+                });
+            }
+            let d = c.diameter_m;
+            let inertance = if c.inertance { rho * c.length_m / (std::f64::consts::PI * d * d / 4.0) } else { 0.0 };
+            conductors.push(ConductorParams {
+                name: c.name.clone(),
+                from,
+                to,
+                diameter: d,
+                length: c.length_m,
+                conductance: std::f64::consts::PI * d.powi(4) / (128.0 * mu * c.length_m),
+                inertance,
+                flow_state: c.inertance || units[from].fp_mass > 0.0 || units[to].fp_mass > 0.0,
+            });
+        }
+        let layout = StateLayout {
+            n_axles: axles.len(),
+            n_conductors: conductors.len(),
+            flow_states: (0..conductors.len()).filter(|&c| conductors[c].flow_state).collect(),
+        };
+        let coupled_inertia = units.iter().any(|u| u.fp_mass > 0.0);
+        Ok(Model {
+            vehicle: vehicle.clone(),
+            axles,
+            units,
+            conductors,
+            body_mass,
+            pitch_inertia: vehicle.body.pitch_inertia_kg_m2,
+            x_g,
+            rho,
+            mu,
+            layout,
+            coupled_inertia,
+        })
+    }
+
+    pub fn n_states(&self) -> usize {
+        self.layout.len()
+    }
+
+    /// The equilibrium state (all perturbations zero).
+    pub fn equilibrium(&self) -> Vec<f64> {
+        vec![0.0; self.n_states()]
+    }
+
+    /// Incidence `s_uc`: +1 if conductor `c` leaves unit `u`, −1 if it enters.
+    pub fn incidence(&self, u: usize, c: usize) -> f64 {
+        let cd = &self.conductors[c];
+        if cd.from == u {
+            1.0
+        } else if cd.to == u {
+            -1.0
+        } else {
+            0.0
+        }
+    }
+
+    /// Reynolds number of a conductor flow `q` (m³/s), dimensionless.
+    pub fn reynolds(&self, c: usize, q: f64) -> f64 {
+        4.0 * self.rho * q.abs() / (std::f64::consts::PI * self.conductors[c].diameter * self.mu)
+    }
+
+    /// A workspace sized for this model (reuse it across calls: no allocation
+    /// happens in [`Model::rhs`]).
+    pub fn workspace(&self) -> Internals {
+        let (n, nc) = (self.units.len(), self.conductors.len());
+        Internals {
+            stroke: vec![0.0; n],
+            stroke_rate: vec![0.0; n],
+            gas_dv: vec![0.0; n],
+            p3_abs: vec![0.0; n],
+            p1: vec![0.0; n],
+            valve_flow: vec![0.0; n],
+            strut_force: vec![0.0; n],
+            tyre_force: vec![0.0; self.axles.len()],
+            lifted_off: vec![false; self.axles.len()],
+            conductor_flow: vec![0.0; nc],
+            valve_flow_rate: vec![0.0; n],
+            acc: vec![0.0; self.layout.n_velocities()],
+            guess: vec![0.0; nc],
+        }
+    }
+
+    /// Evaluates every internal variable and the state derivative `dx` at state
+    /// `x` with road heights `zr` (m) and road velocities `zr_dot` (m/s) under
+    /// each axle, measured from the static road.
+    pub fn rhs(&self, x: &[f64], zr: &[f64], zr_dot: &[f64], ws: &mut Internals, dx: &mut [f64]) -> Result<(), ModelError> {
+        let lay = &self.layout;
+        let na = self.axles.len();
+        if zr.len() != na || zr_dot.len() != na {
+            return Err(ModelError::InputLength { got: zr.len().min(zr_dot.len()), expected: na });
+        }
+        let nm = lay.n_mech();
+        let nq = lay.n_coords();
+        let (z, th) = (x[StateLayout::Z], x[StateLayout::THETA]);
+        let (vz, vth) = (x[nq], x[nq + 1]);
+        // Kinematics and gas.
+        for (ai, a) in self.axles.iter().enumerate() {
+            let u = a.unit;
+            ws.stroke[u] = x[lay.z_u(ai)] - z - a.lever * th;
+            ws.stroke_rate[u] = x[nq + lay.z_u(ai)] - vz - a.lever * vth;
+        }
+        for (ui, up) in self.units.iter().enumerate() {
+            let mut dv = up.area * ws.stroke[ui];
+            for c in 0..self.conductors.len() {
+                dv -= self.incidence(ui, c) * x[lay.volume(c)];
+            }
+            ws.gas_dv[ui] = dv;
+            ws.p3_abs[ui] = up.gas_pressure(dv).ok_or_else(|| ModelError::GasExhausted {
+                unit: up.name.clone(),
+                dv,
+                v30: up.v30,
+            })?;
+        }
+        // Conductor flows: states, or the root of the monotone algebraic equation.
+        for (k, &c) in lay.flow_states.iter().enumerate() {
+            ws.conductor_flow[c] = x[nq + nm + k];
+        }
+        self.solve_algebraic_flows(ws);
+        for (ui, up) in self.units.iter().enumerate() {
+            let mut q = up.area * ws.stroke_rate[ui];
+            for c in 0..self.conductors.len() {
+                q -= self.incidence(ui, c) * ws.conductor_flow[c];
+            }
+            ws.valve_flow[ui] = q;
+            // P1 without the floating-piston inertia term, which is added below.
+            ws.p1[ui] = self.static_side_pressure(ui, ws.p3_abs[ui]) + up.valve.pressure_drop(q);
+        }
+        // Tyres.
+        for (ai, a) in self.axles.iter().enumerate() {
+            let raw = a.k_t * (zr[ai] - x[lay.z_u(ai)]) + a.f_t0 + a.c_t * (zr_dot[ai] - x[nq + lay.z_u(ai)]);
+            ws.lifted_off[ai] = raw < 0.0;
+            ws.tyre_force[ai] = raw.max(0.0);
+        }
+        // Generalised accelerations.
+        if self.coupled_inertia {
+            self.coupled_accelerations(ws)?;
+        } else {
+            for ui in 0..self.units.len() {
+                ws.valve_flow_rate[ui] = 0.0;
+            }
+            self.generalised_forces(ws);
+            ws.acc[0] /= self.body_mass;
+            ws.acc[1] /= self.pitch_inertia;
+            for (ai, a) in self.axles.iter().enumerate() {
+                ws.acc[2 + ai] /= a.m_u;
+            }
+            for (k, &c) in lay.flow_states.iter().enumerate() {
+                ws.acc[nm + k] /= self.conductors[c].inertance;
+            }
+        }
+        for (ui, up) in self.units.iter().enumerate() {
+            ws.strut_force[ui] = up.area * ws.p1[ui] + up.seal_friction(ws.stroke_rate[ui]);
+        }
+        // Assemble ẋ.
+        dx[..nm].copy_from_slice(&x[nq..nq + nm]);
+        for c in 0..self.conductors.len() {
+            dx[lay.volume(c)] = ws.conductor_flow[c];
+        }
+        dx[nq..].copy_from_slice(&ws.acc);
+        Ok(())
+    }
+
+    /// P1 that balances the gas through a still valve and a still floating
+    /// piston: P3 − P_atm − M_fp g / A_p, Pa (gauge).
+    fn static_side_pressure(&self, u: usize, p3_abs: f64) -> f64 {
+        let up = &self.units[u];
+        p3_abs - P_ATM - up.fp_mass * G / up.area
+    }
+
+    /// Generalised forces on `[z, θ, z_u…, flow states…]` from the current P1
+    /// (inertia terms of massive floating pistons excluded), into `ws.acc`.
+    fn generalised_forces(&self, ws: &mut Internals) {
+        let nm = self.layout.n_mech();
+        ws.acc[0] = -self.body_mass * G;
+        ws.acc[1] = 0.0;
+        for (ai, a) in self.axles.iter().enumerate() {
+            let u = a.unit;
+            let f = self.units[u].area * ws.p1[u] + self.units[u].seal_friction(ws.stroke_rate[u]);
+            ws.acc[0] += f;
+            ws.acc[1] += a.lever * f;
+            ws.acc[2 + ai] = ws.tyre_force[ai] - f - a.m_u * G;
+        }
+        for (k, &c) in self.layout.flow_states.iter().enumerate() {
+            let cd = &self.conductors[c];
+            ws.acc[nm + k] = ws.p1[cd.from] - ws.p1[cd.to] - ws.conductor_flow[c] / cd.conductance;
+        }
+    }
+
+    /// Mass-matrix form when floating pistons have mass (MODEL.md §3.3): P1
+    /// depends on the valve-flow rate, hence on the accelerations.
+    fn coupled_accelerations(&self, ws: &mut Internals) -> Result<(), ModelError> {
+        let lay = &self.layout;
+        let nm = lay.n_mech();
+        let nv = lay.n_velocities();
+        self.generalised_forces(ws);
+        // W_m row u: derivative of the valve flow of unit u w.r.t. the accelerations.
+        let w_row = |u: usize, k: usize| -> f64 {
+            let up = &self.units[u];
+            let a = &self.axles[up.axle];
+            if k < nm {
+                let t = match k {
+                    0 => -1.0,
+                    1 => -a.lever,
+                    _ if k == 2 + up.axle => 1.0,
+                    _ => 0.0,
+                };
+                up.area * t
+            } else {
+                -self.incidence(u, lay.flow_states[k - nm])
+            }
+        };
+        let mut mass = faer::Mat::<f64>::zeros(nv, nv);
+        mass[(0, 0)] = self.body_mass;
+        mass[(1, 1)] = self.pitch_inertia;
+        for (ai, a) in self.axles.iter().enumerate() {
+            mass[(2 + ai, 2 + ai)] = a.m_u;
+        }
+        for (k, &c) in lay.flow_states.iter().enumerate() {
+            mass[(nm + k, nm + k)] = self.conductors[c].inertance;
+        }
+        for (u, up) in self.units.iter().enumerate() {
+            let m = up.fp_inertance();
+            if m == 0.0 {
+                continue;
+            }
+            for i in 0..nv {
+                let wi = w_row(u, i);
+                if wi == 0.0 {
+                    continue;
+                }
+                for j in 0..nv {
+                    mass[(i, j)] += wi * m * w_row(u, j);
+                }
+            }
+        }
+        let rhs = faer::Mat::<f64>::from_fn(nv, 1, |i, _| ws.acc[i]);
+        let lu = mass.partial_piv_lu();
+        use faer::linalg::solvers::Solve;
+        let sol = lu.solve(&rhs);
+        for i in 0..nv {
+            if !sol[(i, 0)].is_finite() {
+                return Err(ModelError::SingularMass);
+            }
+            ws.acc[i] = sol[(i, 0)];
+        }
+        for (u, up) in self.units.iter().enumerate() {
+            let qdot: f64 = (0..nv).map(|k| w_row(u, k) * ws.acc[k]).sum();
+            ws.valve_flow_rate[u] = qdot;
+            ws.p1[u] += up.fp_inertance() * qdot;
+        }
+        Ok(())
+    }
+
+    /// Solves the conductor equations `q_c / G_c = P1_from − P1_to` for the
+    /// conductors without a flow state (MODEL.md §3.6). The residual is the
+    /// gradient of a strictly convex potential with curvature at least
+    /// `1/G_c + R_lam,from + R_lam,to`, so Newton with a monotone bracket
+    /// (one unknown) or a backtracking line search (several) always converges.
+    fn solve_algebraic_flows(&self, ws: &mut Internals) {
+        let nc = self.conductors.len();
+        let n_alg = nc - self.layout.flow_states.len();
+        if n_alg == 0 {
+            return;
+        }
+        // Base valve flow of each unit from stroke and flow-state conductors.
+        let base_flow = |ws: &Internals, u: usize| -> f64 {
+            let mut q = self.units[u].area * ws.stroke_rate[u];
+            for &c in &self.layout.flow_states {
+                q -= self.incidence(u, c) * ws.conductor_flow[c];
+            }
+            q
+        };
+        if n_alg == 1 {
+            let c = (0..nc).find(|c| !self.conductors[*c].flow_state).expect("one algebraic conductor");
+            let cd = &self.conductors[c];
+            let (i, j) = (cd.from, cd.to);
+            let (ai, aj) = (base_flow(ws, i), base_flow(ws, j));
+            let (pi, pj) = (self.static_side_pressure(i, ws.p3_abs[i]), self.static_side_pressure(j, ws.p3_abs[j]));
+            let (vi, vj) = (&self.units[i].valve, &self.units[j].valve);
+            // g(q) increasing; q leaves unit i (its valve flow falls) and enters j.
+            let g = |q: f64| q / cd.conductance - (pi + vi.pressure_drop(ai - q)) + (pj + vj.pressure_drop(aj + q));
+            let dg = |q: f64| 1.0 / cd.conductance + vi.slope(ai - q) + vj.slope(aj + q);
+            let s_min = 1.0 / cd.conductance + vi.min_slope() + vj.min_slope();
+            ws.conductor_flow[c] = monotone_root(g, dg, s_min, ws.guess[c]);
+            ws.guess[c] = ws.conductor_flow[c];
+            return;
+        }
+        self.solve_algebraic_network(ws);
+    }
+
+    /// The general case of several algebraic conductors (possibly sharing
+    /// units): damped Newton on the convex potential, with faer for the
+    /// symmetric positive definite Newton system.
+    fn solve_algebraic_network(&self, ws: &mut Internals) {
+        let alg: Vec<usize> = (0..self.conductors.len()).filter(|&c| !self.conductors[c].flow_state).collect();
+        let n = alg.len();
+        let units = self.units.len();
+        let pbase: Vec<f64> = (0..units).map(|u| self.static_side_pressure(u, ws.p3_abs[u])).collect();
+        let mut base = vec![0.0; units];
+        for u in 0..units {
+            base[u] = self.units[u].area * ws.stroke_rate[u];
+            for &c in &self.layout.flow_states {
+                base[u] -= self.incidence(u, c) * ws.conductor_flow[c];
+            }
+        }
+        let flows = |q: &[f64]| -> Vec<f64> {
+            (0..units)
+                .map(|u| base[u] - alg.iter().zip(q).map(|(&c, qc)| self.incidence(u, c) * qc).sum::<f64>())
+                .collect()
+        };
+        let potential = |q: &[f64]| -> f64 {
+            let qv = flows(q);
+            let mut phi = 0.0;
+            for (k, &c) in alg.iter().enumerate() {
+                phi += q[k] * q[k] / (2.0 * self.conductors[c].conductance);
+                phi -= q[k] * (0..units).map(|u| self.incidence(u, c) * pbase[u]).sum::<f64>();
+            }
+            phi + (0..units).map(|u| self.units[u].valve.potential(qv[u])).sum::<f64>()
+        };
+        let mut q: Vec<f64> = alg.iter().map(|&c| ws.guess[c]).collect();
+        for _ in 0..100 {
+            let qv = flows(&q);
+            let mut grad = faer::Mat::<f64>::zeros(n, 1);
+            let mut hess = faer::Mat::<f64>::zeros(n, n);
+            for (a, &ca) in alg.iter().enumerate() {
+                let mut r = q[a] / self.conductors[ca].conductance;
+                for u in 0..units {
+                    r -= self.incidence(u, ca) * (pbase[u] + self.units[u].valve.pressure_drop(qv[u]));
+                }
+                grad[(a, 0)] = r;
+                hess[(a, a)] += 1.0 / self.conductors[ca].conductance;
+                for (b, &cb) in alg.iter().enumerate() {
+                    for u in 0..units {
+                        hess[(a, b)] += self.incidence(u, ca) * self.incidence(u, cb) * self.units[u].valve.slope(qv[u]);
+                    }
+                }
+            }
+            use faer::linalg::solvers::Solve;
+            let step = match hess.llt(faer::Side::Lower) {
+                Ok(llt) => llt.solve(&grad),
+                Err(_) => break,
+            };
+            let phi0 = potential(&q);
+            let mut t = 1.0;
+            let mut accepted = false;
+            for _ in 0..60 {
+                let trial: Vec<f64> = (0..n).map(|k| q[k] - t * step[(k, 0)]).collect();
+                if potential(&trial) <= phi0 {
+                    q = trial;
+                    accepted = true;
+                    break;
+                }
+                t *= 0.5;
+            }
+            let size: f64 = (0..n).map(|k| (t * step[(k, 0)]).abs()).fold(0.0, f64::max);
+            let scale: f64 = q.iter().map(|v| v.abs()).fold(1e-12, f64::max);
+            if !accepted || size <= 1e-13 * scale {
+                break;
+            }
+        }
+        for (k, &c) in alg.iter().enumerate() {
+            ws.conductor_flow[c] = q[k];
+            ws.guess[c] = q[k];
+        }
+    }
+
+    /// Full internal state at `x` (allocates a workspace; for reports and tests).
+    pub fn internals(&self, x: &[f64], zr: &[f64], zr_dot: &[f64]) -> Result<Internals, ModelError> {
+        let mut ws = self.workspace();
+        let mut dx = vec![0.0; self.n_states()];
+        self.rhs(x, zr, zr_dot, &mut ws, &mut dx)?;
+        Ok(ws)
+    }
+}
+
+/// Root of a strictly increasing function `g` with `g' ≥ s_min > 0`,
+/// by Newton's method inside a bracket that monotonicity gives at once:
+/// the root lies between 0 and `−g(0)/s_min`. Bisection replaces any Newton
+/// step that leaves the bracket, so it never diverges.
+pub fn monotone_root(g: impl Fn(f64) -> f64, dg: impl Fn(f64) -> f64, s_min: f64, guess: f64) -> f64 {
+    let g0 = g(0.0);
+    if g0 == 0.0 {
+        return 0.0;
+    }
+    let far = -g0 / s_min;
+    let (mut lo, mut hi) = if g0 < 0.0 { (0.0, far) } else { (far, 0.0) };
+    let mut q = if guess > lo && guess < hi { guess } else { 0.5 * (lo + hi) };
+    for _ in 0..200 {
+        let gq = g(q);
+        if gq == 0.0 {
+            return q;
+        }
+        if gq < 0.0 {
+            lo = q;
+        } else {
+            hi = q;
+        }
+        let mut next = q - gq / dg(q);
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - q).abs() <= 1e-15 * q.abs().max(1e-300) || hi - lo <= 4.0 * f64::EPSILON * hi.abs().max(lo.abs()) {
+            return next;
+        }
+        q = next;
+    }
+    q
+}

@@ -1,0 +1,381 @@
+//! The vehicle description as read from a JSON file: axles, HP units,
+//! conductors, oil, axle groups and the reference road, all in SI units with
+//! the unit in every field name. Parsing and validation live here; the
+//! compiled, precomputed model is in [`crate::model`].
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+/// A whole vehicle side (pitch-plane model), as in the JSON file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicle {
+    /// Short name used in reports.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    pub body: Body,
+    /// Axles, front first. At least two.
+    pub axles: Vec<Axle>,
+    /// One hydro-pneumatic unit per axle.
+    pub units: Vec<HpUnit>,
+    /// Hydraulic conductors joining the oil volumes 1 of two units. May be empty.
+    #[serde(default)]
+    pub conductors: Vec<Conductor>,
+    pub oil: Oil,
+    /// Axle groups over which load sharing is measured (e.g. the tandem),
+    /// whether or not their units are connected.
+    #[serde(default)]
+    pub groups: Vec<AxleGroup>,
+    /// The road at which reports linearise the valves (MODEL.md §3.4).
+    pub reference_road: ReferenceRoad,
+    /// Where each assumed value comes from: key = field path, value = note.
+    #[serde(default)]
+    pub provenance: BTreeMap<String, String>,
+}
+
+/// The sprung body. Its mass follows from the static axle loads.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    /// Pitch moment of inertia of the sprung body about its centre of gravity, kg m².
+    pub pitch_inertia_kg_m2: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Axle {
+    pub name: String,
+    /// Distance behind the front axle, m (front axle at 0).
+    pub position_m: f64,
+    /// Static tyre load at the design point, kg (per side).
+    pub static_load_kg: f64,
+    /// Unsprung mass, kg.
+    pub unsprung_mass_kg: f64,
+    pub tyre: Tyre,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tyre {
+    /// Radial stiffness, N/m (duals: both tyres of the side together).
+    pub stiffness_n_per_m: f64,
+    /// Radial damping, N s/m (0 allowed).
+    #[serde(default)]
+    pub damping_n_s_per_m: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HpUnit {
+    pub name: String,
+    /// Name of the axle this unit carries (motion ratio 1, vertical).
+    pub axle: String,
+    /// Main piston area, m² (the floating piston has the same area).
+    pub piston_area_m2: f64,
+    /// Static gas volume V30, m³.
+    pub gas_volume_m3: f64,
+    /// Polytropic index κ (1 isothermal … 1.4 adiabatic).
+    pub polytropic_index: f64,
+    pub valve: Valve,
+    #[serde(default)]
+    pub floating_piston: FloatingPiston,
+    #[serde(default)]
+    pub seal_friction: Friction,
+    /// Allowed stroke range (compression positive), m; runs report when a
+    /// stroke leaves it. `None`: no limit.
+    #[serde(default)]
+    pub stroke_limits_m: Option<[f64; 2]>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Valve {
+    /// Discharge coefficient C_D, dimensionless.
+    pub discharge_coefficient: f64,
+    /// Orifice area A_v, m².
+    pub area_m2: f64,
+    /// Reynolds number Re_c setting the small laminar series term, dimensionless
+    /// (MODEL.md §3.4; default 10).
+    #[serde(default = "default_laminar_reynolds")]
+    pub laminar_reynolds: f64,
+}
+
+fn default_laminar_reynolds() -> f64 {
+    10.0
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct FloatingPiston {
+    /// Mass, kg (0: the paper's massless piston).
+    #[serde(default)]
+    pub mass_kg: f64,
+    #[serde(default)]
+    pub friction: Friction,
+}
+
+/// Smoothed Coulomb friction `F_c tanh(v / v_ε)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Friction {
+    /// Coulomb level F_c, N (0: off).
+    #[serde(default)]
+    pub force_n: f64,
+    /// Smoothing velocity v_ε, m/s.
+    #[serde(default = "default_friction_velocity")]
+    pub smoothing_velocity_m_per_s: f64,
+}
+
+impl Default for Friction {
+    fn default() -> Self {
+        Friction { force_n: 0.0, smoothing_velocity_m_per_s: default_friction_velocity() }
+    }
+}
+
+fn default_friction_velocity() -> f64 {
+    0.01
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Conductor {
+    pub name: String,
+    /// Unit at the start; positive flow goes from `from` to `to`.
+    pub from: String,
+    pub to: String,
+    /// Inner diameter, m.
+    pub diameter_m: f64,
+    /// Length, m.
+    pub length_m: f64,
+    /// Include the line inertance ρL/(πd²/4) (one more state). Off in the paper.
+    #[serde(default)]
+    pub inertance: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Oil {
+    /// Density ρ, kg/m³.
+    pub density_kg_per_m3: f64,
+    /// Dynamic viscosity μ, Pa s.
+    pub viscosity_pa_s: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxleGroup {
+    pub name: String,
+    /// Axle names, at least two.
+    pub axles: Vec<String>,
+}
+
+/// The road at which reports linearise the valves (stochastic linearisation).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceRoad {
+    /// ISO 8608 class, "A" … "E".
+    pub class: String,
+    /// Spatial band [n_min, n_max], cycles/m.
+    pub band_cycles_per_m: [f64; 2],
+    /// Vehicle speed, m/s.
+    pub speed_m_per_s: f64,
+}
+
+/// An invalid vehicle description. Every message names the field, the value
+/// and what was expected.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum VehicleError {
+    #[error("vehicle file is not valid: {0}")]
+    Json(String),
+    #[error("{field} = {value}: expected {expected}")]
+    Value { field: String, value: String, expected: String },
+    #[error(
+        "units {a} and {b} are joined by conductor {conductor} but their static pressures differ \
+         ({pa:.6e} Pa vs {pb:.6e} Pa): connected units must have equal static pressure"
+    )]
+    UnequalPressure { conductor: String, a: String, b: String, pa: f64, pb: f64 },
+}
+
+fn bad(field: impl Into<String>, value: impl std::fmt::Display, expected: &str) -> VehicleError {
+    VehicleError::Value { field: field.into(), value: value.to_string(), expected: expected.into() }
+}
+
+fn positive(field: String, v: f64, unit: &str) -> Result<(), VehicleError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, v, &format!("a positive finite value in {unit}")))
+    }
+}
+
+fn non_negative(field: String, v: f64, unit: &str) -> Result<(), VehicleError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, v, &format!("a non-negative finite value in {unit}")))
+    }
+}
+
+impl Vehicle {
+    /// Parses and validates a vehicle from JSON text. Unknown fields are rejected.
+    pub fn from_json_str(text: &str) -> Result<Vehicle, VehicleError> {
+        let v: Vehicle = serde_json::from_str(text).map_err(|e| VehicleError::Json(e.to_string()))?;
+        v.validate()?;
+        Ok(v)
+    }
+
+    /// Serialises to pretty JSON (round-trips through [`Vehicle::from_json_str`]).
+    pub fn to_json_string(&self) -> String {
+        serde_json::to_string_pretty(self).expect("vehicle serialises")
+    }
+
+    /// The same vehicle with every conductor set to diameter `d` (m).
+    pub fn with_conductor_diameter(&self, d: f64) -> Result<Vehicle, VehicleError> {
+        let mut v = self.clone();
+        for c in &mut v.conductors {
+            c.diameter_m = d;
+        }
+        if v.conductors.is_empty() {
+            return Err(bad("conductors", "[]", "at least one conductor to resize"));
+        }
+        v.validate()?;
+        Ok(v)
+    }
+
+    /// The same vehicle with conductor inertance switched on or off everywhere.
+    pub fn with_inertance(&self, on: bool) -> Vehicle {
+        let mut v = self.clone();
+        for c in &mut v.conductors {
+            c.inertance = on;
+        }
+        v
+    }
+
+    /// The same vehicle with no conductors (the unconnected truck).
+    pub fn unconnected(&self) -> Vehicle {
+        let mut v = self.clone();
+        v.conductors.clear();
+        v.name = format!("{} (unconnected)", self.name);
+        v
+    }
+
+    pub fn axle_index(&self, name: &str) -> Option<usize> {
+        self.axles.iter().position(|a| a.name == name)
+    }
+
+    pub fn unit_index(&self, name: &str) -> Option<usize> {
+        self.units.iter().position(|u| u.name == name)
+    }
+
+    /// Checks every value; the first problem found is returned.
+    pub fn validate(&self) -> Result<(), VehicleError> {
+        positive("body.pitch_inertia_kg_m2".into(), self.body.pitch_inertia_kg_m2, "kg m^2")?;
+        if self.axles.len() < 2 {
+            return Err(bad("axles", self.axles.len(), "at least two axles"));
+        }
+        let mut prev = f64::NEG_INFINITY;
+        for (i, a) in self.axles.iter().enumerate() {
+            let f = |s: &str| format!("axles[{i}].{s}");
+            if !a.position_m.is_finite() || a.position_m <= prev {
+                return Err(bad(f("position_m"), a.position_m, "a finite position in m, increasing from front to rear"));
+            }
+            prev = a.position_m;
+            positive(f("static_load_kg"), a.static_load_kg, "kg")?;
+            positive(f("unsprung_mass_kg"), a.unsprung_mass_kg, "kg")?;
+            if a.unsprung_mass_kg >= a.static_load_kg {
+                return Err(bad(f("unsprung_mass_kg"), a.unsprung_mass_kg, "less than the axle's static_load_kg"));
+            }
+            positive(f("tyre.stiffness_n_per_m"), a.tyre.stiffness_n_per_m, "N/m")?;
+            non_negative(f("tyre.damping_n_s_per_m"), a.tyre.damping_n_s_per_m, "N s/m")?;
+            if self.axles[..i].iter().any(|b| b.name == a.name) {
+                return Err(bad(f("name"), &a.name, "a unique axle name"));
+            }
+        }
+        if self.axles[0].position_m != 0.0 {
+            return Err(bad("axles[0].position_m", self.axles[0].position_m, "0 m (positions are measured from the front axle)"));
+        }
+        let mut unit_of_axle = vec![None; self.axles.len()];
+        for (i, u) in self.units.iter().enumerate() {
+            let f = |s: &str| format!("units[{i}].{s}");
+            let Some(ai) = self.axle_index(&u.axle) else {
+                return Err(bad(f("axle"), &u.axle, "the name of an axle in `axles`"));
+            };
+            if unit_of_axle[ai].is_some() {
+                return Err(bad(f("axle"), &u.axle, "an axle that no other unit carries (one unit per axle)"));
+            }
+            unit_of_axle[ai] = Some(i);
+            if self.units[..i].iter().any(|b| b.name == u.name) {
+                return Err(bad(f("name"), &u.name, "a unique unit name"));
+            }
+            positive(f("piston_area_m2"), u.piston_area_m2, "m^2")?;
+            positive(f("gas_volume_m3"), u.gas_volume_m3, "m^3")?;
+            if !(u.polytropic_index.is_finite() && (1.0..=2.0).contains(&u.polytropic_index)) {
+                return Err(bad(f("polytropic_index"), u.polytropic_index, "a polytropic index between 1.0 and 2.0"));
+            }
+            positive(f("valve.discharge_coefficient"), u.valve.discharge_coefficient, "(dimensionless)")?;
+            if u.valve.discharge_coefficient > 1.0 {
+                return Err(bad(f("valve.discharge_coefficient"), u.valve.discharge_coefficient, "at most 1"));
+            }
+            positive(f("valve.area_m2"), u.valve.area_m2, "m^2")?;
+            positive(f("valve.laminar_reynolds"), u.valve.laminar_reynolds, "(dimensionless)")?;
+            non_negative(f("floating_piston.mass_kg"), u.floating_piston.mass_kg, "kg")?;
+            non_negative(f("floating_piston.friction.force_n"), u.floating_piston.friction.force_n, "N")?;
+            positive(
+                f("floating_piston.friction.smoothing_velocity_m_per_s"),
+                u.floating_piston.friction.smoothing_velocity_m_per_s,
+                "m/s",
+            )?;
+            non_negative(f("seal_friction.force_n"), u.seal_friction.force_n, "N")?;
+            positive(f("seal_friction.smoothing_velocity_m_per_s"), u.seal_friction.smoothing_velocity_m_per_s, "m/s")?;
+            if let Some([lo, hi]) = u.stroke_limits_m {
+                if !(lo.is_finite() && hi.is_finite() && lo < 0.0 && hi > 0.0) {
+                    return Err(bad(f("stroke_limits_m"), format!("[{lo}, {hi}]"), "[rebound < 0, compression > 0] in m"));
+                }
+            }
+        }
+        if let Some(ai) = unit_of_axle.iter().position(Option::is_none) {
+            return Err(bad("units", format!("no unit for axle {}", self.axles[ai].name), "one HP unit for every axle"));
+        }
+        positive("oil.density_kg_per_m3".into(), self.oil.density_kg_per_m3, "kg/m^3")?;
+        positive("oil.viscosity_pa_s".into(), self.oil.viscosity_pa_s, "Pa s")?;
+        for (i, c) in self.conductors.iter().enumerate() {
+            let f = |s: &str| format!("conductors[{i}].{s}");
+            for (field, name) in [("from", &c.from), ("to", &c.to)] {
+                if self.unit_index(name).is_none() {
+                    return Err(bad(f(field), name, "the name of a unit in `units`"));
+                }
+            }
+            if c.from == c.to {
+                return Err(bad(f("to"), &c.to, "a unit other than `from`"));
+            }
+            if self.conductors[..i].iter().any(|b| b.name == c.name) {
+                return Err(bad(f("name"), &c.name, "a unique conductor name"));
+            }
+            positive(f("diameter_m"), c.diameter_m, "m")?;
+            positive(f("length_m"), c.length_m, "m")?;
+        }
+        for (i, g) in self.groups.iter().enumerate() {
+            if g.axles.len() < 2 {
+                return Err(bad(format!("groups[{i}].axles"), g.axles.len(), "at least two axle names"));
+            }
+            for (k, a) in g.axles.iter().enumerate() {
+                if self.axle_index(a).is_none() || g.axles[..k].contains(a) {
+                    return Err(bad(format!("groups[{i}].axles[{k}]"), a, "the name of an axle in `axles`, once"));
+                }
+            }
+        }
+        let r = &self.reference_road;
+        if !["A", "B", "C", "D", "E"].contains(&r.class.as_str()) {
+            return Err(bad("reference_road.class", &r.class, "an ISO 8608 class A, B, C, D or E"));
+        }
+        let [n0, n1] = r.band_cycles_per_m;
+        if !(n0.is_finite() && n1.is_finite() && n0 > 0.0 && n1 > n0) {
+            return Err(bad("reference_road.band_cycles_per_m", format!("[{n0}, {n1}]"), "0 < n_min < n_max in cycles/m"));
+        }
+        positive("reference_road.speed_m_per_s".into(), r.speed_m_per_s, "m/s")?;
+        Ok(())
+    }
+}

@@ -1,0 +1,148 @@
+//! Vehicle-file validation, the design-point equilibrium and the valve law,
+//! against closed forms.
+
+use hps_model::model::monotone_root;
+use hps_model::{Model, Vehicle, VehicleError, G, P_ATM};
+
+const PAPER: &str = include_str!("../../../fixtures/saglam2016.json");
+
+fn paper() -> Vehicle {
+    Vehicle::from_json_str(PAPER).unwrap()
+}
+
+#[test]
+fn equilibrium_balances_forces_and_moments() {
+    for v in [paper(), paper().unconnected()] {
+        let m = Model::new(&v).unwrap();
+        // Closed form: per side M = 12 500 kg, M_s = 12 500 − 1 450 kg.
+        assert!((m.body_mass - (12_500.0 - 1_450.0)).abs() < 1e-9);
+        let ws = m.internals(&m.equilibrium(), &[0.0; 3], &[0.0; 3]).unwrap();
+        let sum: f64 = ws.strut_force.iter().sum();
+        let moment: f64 = m.axles.iter().map(|a| a.lever * ws.strut_force[a.unit]).sum();
+        let weight = m.body_mass * G;
+        assert!((sum - weight).abs() <= 1e-12 * weight, "ΣF = {sum}, M_s g = {weight}");
+        assert!(moment.abs() <= 1e-12 * weight * 5.0, "moment {moment}");
+        // Tyre loads equal the design axle loads.
+        for (a, va) in m.axles.iter().zip(&v.axles) {
+            assert!((ws.tyre_force[a.unit] - va.static_load_kg * G).abs() < 1e-9);
+        }
+        // Residual |f(x0, 0)| relative to g.
+        let mut dx = vec![0.0; m.n_states()];
+        let mut w = m.workspace();
+        m.rhs(&m.equilibrium(), &[0.0; 3], &[0.0; 3], &mut w, &mut dx).unwrap();
+        let res = dx.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        assert!(res <= 1e-9 * G, "residual {res}");
+        // CG from moment balance of the strut loads (closed form).
+        let f: Vec<f64> = v.axles.iter().map(|a| (a.static_load_kg - a.unsprung_mass_kg) * G).collect();
+        let xg = (0.0 * f[0] + 3.8 * f[1] + 5.105 * f[2]) / f.iter().sum::<f64>();
+        assert!((m.x_g - xg).abs() < 1e-12);
+        // Static pressures: P30 = F0/A + P_atm.
+        for u in &m.units {
+            assert!((u.p30 - (u.f0 / u.area + P_ATM)).abs() < 1e-6);
+        }
+    }
+}
+
+#[test]
+fn floating_piston_weight_raises_the_static_gas_pressure() {
+    // MODEL.md §3.3: the weight shifts P30 by M_fp g / A_p; P1 is unchanged.
+    let mut v = paper();
+    v.units[0].floating_piston.mass_kg = 3.0;
+    let m = Model::new(&v).unwrap();
+    let base = Model::new(&paper()).unwrap();
+    assert!((m.units[0].p30 - base.units[0].p30 - 3.0 * G / m.units[0].area).abs() < 1e-6);
+    let ws = m.internals(&m.equilibrium(), &[0.0; 3], &[0.0; 3]).unwrap();
+    assert!((ws.p1[0] - base.units[0].p10).abs() < 1e-6);
+}
+
+#[test]
+fn gas_follows_the_polytropic_law() {
+    // Closed form (1)–(3): P3 = P30 (V30 / (V30 − ΔV))^κ at a 10 mm stroke.
+    let m = Model::new(&paper().unconnected()).unwrap();
+    let mut x = m.equilibrium();
+    x[m.layout.z_u(0)] = 0.01;
+    let ws = m.internals(&x, &[0.0; 3], &[0.0; 3]).unwrap();
+    let u = &m.units[0];
+    let expected = u.p30 * (u.v30 / (u.v30 - u.area * 0.01)).powf(u.kappa);
+    assert!((ws.p3_abs[0] - expected).abs() < 1e-9 * expected);
+}
+
+#[test]
+fn valve_law_constants_match_model_md() {
+    // MODEL.md §3.4: R_lam ≈ 1.6e6 Pa s/m³ (a 230 N s/m damper per unit).
+    let m = Model::new(&paper()).unwrap();
+    let v = &m.units[0].valve;
+    assert!((v.r_lam - 1.556e6).abs() < 0.01e6, "R_lam = {}", v.r_lam);
+    let c = v.r_lam * m.units[0].area.powi(2);
+    assert!((c - 234.0).abs() < 5.0, "{c} N s/m");
+    // k_v = ρ / (2 C_D² A_v²).
+    assert!((v.k_v - 870.0 / (2.0 * 0.49 * 36e-10)).abs() < 1e-3 * v.k_v);
+    // Harmonic and stochastic equivalents (closed forms).
+    let q = 1e-3;
+    assert!((v.harmonic_resistance(q) - (v.r_lam + 8.0 / (3.0 * std::f64::consts::PI) * v.k_v * q)).abs() < 1e-6);
+    assert!((v.stochastic_resistance(q) - (v.r_lam + (8.0 / std::f64::consts::PI).sqrt() * v.k_v * q)).abs() < 1e-6);
+}
+
+#[test]
+fn monotone_root_solves_the_valve_equation_without_dividing_by_sqrt() {
+    // Inverse of Δp = R q + k q|q| in closed form, for pressures from 1e-3 Pa to 10 MPa.
+    let (r, k) = (1.6e6, 2.5e11);
+    for dp in [1e-3, 1.0, 1e3, 1e5, 1e7, -1e7, -2.0] {
+        let q = monotone_root(|q| r * q + k * q * q.abs() - dp, |q| r + 2.0 * k * q.abs(), r, 0.0);
+        let s = dp.signum();
+        let exact = s * (-r + (r * r + 4.0 * k * dp.abs()).sqrt()) / (2.0 * k);
+        assert!((q - exact).abs() <= 1e-12 * exact.abs(), "Δp = {dp}: {q} vs {exact}");
+    }
+}
+
+fn expect_value_error(text: &str, field: &str) {
+    match Vehicle::from_json_str(text) {
+        Err(VehicleError::Value { field: f, .. }) => assert_eq!(f, field),
+        other => panic!("expected an error on {field}, got {other:?}"),
+    }
+}
+
+#[test]
+fn bad_vehicle_files_are_rejected_naming_the_field() {
+    // Malformed JSON and unknown fields: serde's message with line and column.
+    let err = Vehicle::from_json_str("{ \"name\": ").unwrap_err();
+    assert!(matches!(err, VehicleError::Json(_)), "{err}");
+    let unknown = PAPER.replacen("\"body\": {", "\"body\": {\n    \"colour\": 1,", 1);
+    let err = Vehicle::from_json_str(&unknown).unwrap_err().to_string();
+    assert!(err.contains("unknown field `colour`"), "{err}");
+    // NaN is not JSON: rejected by the parser.
+    let nan = PAPER.replacen("\"pitch_inertia_kg_m2\": 31000.0", "\"pitch_inertia_kg_m2\": NaN", 1);
+    assert!(matches!(Vehicle::from_json_str(&nan), Err(VehicleError::Json(_))));
+    // Zero or negative mass, area, volume.
+    expect_value_error(&PAPER.replacen("\"unsprung_mass_kg\": 350.0", "\"unsprung_mass_kg\": 0.0", 1), "axles[0].unsprung_mass_kg");
+    expect_value_error(&PAPER.replacen("\"piston_area_m2\": 0.012271846", "\"piston_area_m2\": -0.01", 1), "units[0].piston_area_m2");
+    expect_value_error(&PAPER.replacen("\"gas_volume_m3\": 0.001416074", "\"gas_volume_m3\": 0", 1), "units[0].gas_volume_m3");
+    expect_value_error(&PAPER.replacen("\"from\": \"M\"", "\"from\": \"Q\"", 1), "conductors[0].from");
+    // A NaN through the API.
+    let err = paper().with_conductor_diameter(f64::NAN).unwrap_err();
+    assert!(err.to_string().contains("conductors[0].diameter_m = NaN"), "{err}");
+    let msg = Vehicle::from_json_str(&PAPER.replacen("\"unsprung_mass_kg\": 350.0", "\"unsprung_mass_kg\": -1", 1))
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("axles[0].unsprung_mass_kg = -1") && msg.contains("kg"), "{msg}");
+}
+
+#[test]
+fn connected_units_with_unequal_static_pressure_are_rejected() {
+    let text = PAPER.replacen("\"static_load_kg\": 4500.0", "\"static_load_kg\": 4700.0", 1);
+    let v = Vehicle::from_json_str(&text).unwrap();
+    match Model::new(&v) {
+        Err(VehicleError::UnequalPressure { a, b, conductor, .. }) => {
+            assert_eq!((a.as_str(), b.as_str(), conductor.as_str()), ("M", "R", "MR"));
+        }
+        other => panic!("expected unequal pressure, got {other:?}"),
+    }
+    // The unconnected truck with the same loads is fine (statically indeterminate).
+    assert!(Model::new(&v.unconnected()).is_ok());
+}
+
+#[test]
+fn vehicle_round_trips_through_json() {
+    let v = paper();
+    assert_eq!(Vehicle::from_json_str(&v.to_json_string()).unwrap(), v);
+}
