@@ -47,7 +47,11 @@ impl ValveLinearisation {
     pub fn resistances(&self, model: &Model) -> Result<Vec<f64>, LinearError> {
         let per_unit = |v: &Vec<f64>, what: &'static str| -> Result<(), LinearError> {
             if v.len() != model.units.len() {
-                return Err(LinearError::Amplitudes { what, got: v.len(), expected: model.units.len() });
+                return Err(LinearError::Amplitudes {
+                    what,
+                    got: v.len(),
+                    expected: model.units.len(),
+                });
             }
             if let Some(bad) = v.iter().find(|a| !(a.is_finite() && **a >= 0.0)) {
                 return Err(LinearError::Amplitude { what, value: *bad });
@@ -55,25 +59,50 @@ impl ValveLinearisation {
             Ok(())
         };
         Ok(match self {
-            ValveLinearisation::Tangent => model.units.iter().map(|u| u.valve.tangent_resistance()).collect(),
+            ValveLinearisation::Tangent => model
+                .units
+                .iter()
+                .map(|u| u.valve.tangent_resistance())
+                .collect(),
             ValveLinearisation::Harmonic(q) => {
                 per_unit(q, "harmonic valve-flow amplitude")?;
-                model.units.iter().zip(q).map(|(u, q)| u.valve.harmonic_resistance(*q)).collect()
+                model
+                    .units
+                    .iter()
+                    .zip(q)
+                    .map(|(u, q)| u.valve.harmonic_resistance(*q))
+                    .collect()
             }
             ValveLinearisation::Stochastic(s) => {
                 per_unit(s, "valve-flow standard deviation")?;
-                model.units.iter().zip(s).map(|(u, s)| u.valve.stochastic_resistance(*s)).collect()
+                model
+                    .units
+                    .iter()
+                    .zip(s)
+                    .map(|(u, s)| u.valve.stochastic_resistance(*s))
+                    .collect()
             }
         })
     }
 
     /// A one-line description for reports, e.g. `harmonic (q̂ = …)`.
     pub fn describe(&self) -> String {
-        let list = |v: &[f64]| v.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(", ");
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:.3e}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         match self {
-            ValveLinearisation::Tangent => "tangent (Jacobian at zero flow: laminar term only)".into(),
-            ValveLinearisation::Harmonic(q) => format!("harmonic (valve-flow amplitudes [{}] m^3/s)", list(q)),
-            ValveLinearisation::Stochastic(s) => format!("stochastic (valve-flow std devs [{}] m^3/s)", list(s)),
+            ValveLinearisation::Tangent => {
+                "tangent (Jacobian at zero flow: laminar term only)".into()
+            }
+            ValveLinearisation::Harmonic(q) => {
+                format!("harmonic (valve-flow amplitudes [{}] m^3/s)", list(q))
+            }
+            ValveLinearisation::Stochastic(s) => {
+                format!("stochastic (valve-flow std devs [{}] m^3/s)", list(s))
+            }
         }
     }
 }
@@ -108,7 +137,11 @@ impl OutputSet {
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum LinearError {
     #[error("{what}: {got} values given, expected one per unit ({expected})")]
-    Amplitudes { what: &'static str, got: usize, expected: usize },
+    Amplitudes {
+        what: &'static str,
+        got: usize,
+        expected: usize,
+    },
     #[error("{what} = {value}: expected a non-negative finite value in m^3/s")]
     Amplitude { what: &'static str, value: f64 },
     #[error("the linear model is singular: {0}")]
@@ -148,7 +181,12 @@ pub struct Linearisation {
 /// Builds the second-order network for the given valve resistances.
 pub fn second_order(model: &Model, resistance: &[f64]) -> SecondOrder {
     let lay = &model.layout;
-    let (np, nq, na, nu) = (lay.n_mech(), lay.n_coords(), model.axles.len(), model.units.len());
+    let (np, nq, na, nu) = (
+        lay.n_mech(),
+        lay.n_coords(),
+        model.axles.len(),
+        model.units.len(),
+    );
     let mut w = Mat::<f64>::zeros(nu, nq);
     for (ui, up) in model.units.iter().enumerate() {
         let a = &model.axles[up.axle];
@@ -184,7 +222,11 @@ pub fn second_order(model: &Model, resistance: &[f64]) -> SecondOrder {
         let m = up.fp_inertance();
         let r = resistance[ui];
         // Seal friction acts on the stroke: δ = W_u q / A_p on the mechanical part.
-        let cs = if up.seal_force > 0.0 { up.seal_force / up.seal_velocity } else { 0.0 };
+        let cs = if up.seal_force > 0.0 {
+            up.seal_force / up.seal_velocity
+        } else {
+            0.0
+        };
         for i in 0..nq {
             for j in 0..nq {
                 let ww = w[(ui, i)] * w[(ui, j)];
@@ -200,7 +242,15 @@ pub fn second_order(model: &Model, resistance: &[f64]) -> SecondOrder {
             }
         }
     }
-    SecondOrder { mass, damping, stiffness, forcing_k, forcing_c, w, resistance: resistance.to_vec() }
+    SecondOrder {
+        mass,
+        damping,
+        stiffness,
+        forcing_k,
+        forcing_c,
+        w,
+        resistance: resistance.to_vec(),
+    }
 }
 
 fn solve(a: &Mat<f64>, b: &Mat<f64>) -> Result<Mat<f64>, LinearError> {
@@ -208,7 +258,9 @@ fn solve(a: &Mat<f64>, b: &Mat<f64>) -> Result<Mat<f64>, LinearError> {
     if (0..x.ncols()).all(|j| (0..x.nrows()).all(|i| x[(i, j)].is_finite())) {
         Ok(x)
     } else {
-        Err(LinearError::Singular("a mass or conductor-resistance block is singular"))
+        Err(LinearError::Singular(
+            "a mass or conductor-resistance block is singular",
+        ))
     }
 }
 
@@ -217,12 +269,23 @@ fn sub(m: &Mat<f64>, rows: &[usize], cols: &[usize]) -> Mat<f64> {
 }
 
 /// Linearises the model about its static equilibrium.
-pub fn linearise(model: &Model, valve: &ValveLinearisation, outputs: OutputSet) -> Result<Linearisation, LinearError> {
+pub fn linearise(
+    model: &Model,
+    valve: &ValveLinearisation,
+    outputs: OutputSet,
+) -> Result<Linearisation, LinearError> {
     let resistance = valve.resistances(model)?;
     let so = second_order(model, &resistance);
     let lay = &model.layout;
-    let (np, nq, na, nu) = (lay.n_mech(), lay.n_coords(), model.axles.len(), model.units.len());
-    let massive: Vec<usize> = (0..np).chain(lay.flow_states.iter().map(|&c| lay.volume(c))).collect();
+    let (np, nq, na, nu) = (
+        lay.n_mech(),
+        lay.n_coords(),
+        model.axles.len(),
+        model.units.len(),
+    );
+    let massive: Vec<usize> = (0..np)
+        .chain(lay.flow_states.iter().map(|&c| lay.volume(c)))
+        .collect();
     let massless: Vec<usize> = (0..model.conductors.len())
         .filter(|c| !model.conductors[*c].flow_state)
         .map(|c| lay.volume(c))
@@ -248,8 +311,14 @@ pub fn linearise(model: &Model, valve: &ValveLinearisation, outputs: OutputSet) 
     let c_eff = sub(&so.damping, &massive, &massive) + &cml * &xl_v;
     let acc_q = -solve(&mmm, &k_eff)?;
     let acc_v = -solve(&mmm, &c_eff)?;
-    let b0m = solve(&mmm, &sub(&so.forcing_k, &massive, &(0..na).collect::<Vec<_>>()))?;
-    let b1m = solve(&mmm, &sub(&so.forcing_c, &massive, &(0..na).collect::<Vec<_>>()))?;
+    let b0m = solve(
+        &mmm,
+        &sub(&so.forcing_k, &massive, &(0..na).collect::<Vec<_>>()),
+    )?;
+    let b1m = solve(
+        &mmm,
+        &sub(&so.forcing_c, &massive, &(0..na).collect::<Vec<_>>()),
+    )?;
     let mut a = Mat::<f64>::zeros(n, n);
     let mut b0 = Mat::<f64>::zeros(n, na);
     let mut b1 = Mat::<f64>::zeros(n, na);
@@ -278,7 +347,7 @@ pub fn linearise(model: &Model, valve: &ValveLinearisation, outputs: OutputSet) 
     }
 
     // Outputs as y = Cx x + Cd ẋ + D0 u + D1 u̇ in the unshifted states.
-    let mut rows: Vec<(Signal, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> = Vec::new();
+    let mut rows: Vec<OutputRow> = Vec::new();
     let zero_x = || vec![0.0; n];
     let zero_u = || vec![0.0; na];
     for (ai, ax) in model.axles.iter().enumerate() {
@@ -287,8 +356,12 @@ pub fn linearise(model: &Model, valve: &ValveLinearisation, outputs: OutputSet) 
         cx[nq + lay.z_u(ai)] = -ax.c_t;
         d0[ai] = ax.k_t;
         d1[ai] = ax.c_t;
-        rows.push((
-            Signal::new(format!("F_t_{}", ax.name), "N", format!("tyre force of axle {} (from static)", ax.name)),
+        rows.push(OutputRow(
+            Signal::new(
+                format!("F_t_{}", ax.name),
+                "N",
+                format!("tyre force of axle {} (from static)", ax.name),
+            ),
             cx,
             cd,
             d0,
@@ -321,8 +394,12 @@ pub fn linearise(model: &Model, valve: &ValveLinearisation, outputs: OutputSet) 
                     cd[k] += cs * so.w[(ui, k)] / up.area;
                 }
             }
-            rows.push((
-                Signal::new(format!("F_s_{}", up.name), "N", format!("strut force of unit {} on the body (from static)", up.name)),
+            rows.push(OutputRow(
+                Signal::new(
+                    format!("F_s_{}", up.name),
+                    "N",
+                    format!("strut force of unit {} on the body (from static)", up.name),
+                ),
                 cx,
                 cd,
                 zero_u(),
@@ -336,8 +413,12 @@ pub fn linearise(model: &Model, valve: &ValveLinearisation, outputs: OutputSet) 
             for k in 0..np {
                 cx[k] = so.w[(ui, k)] / up.area;
             }
-            rows.push((
-                Signal::new(format!("delta_{}", up.name), "m", format!("stroke of unit {} (compression positive)", up.name)),
+            rows.push(OutputRow(
+                Signal::new(
+                    format!("delta_{}", up.name),
+                    "m",
+                    format!("stroke of unit {} (compression positive)", up.name),
+                ),
                 cx,
                 zero_x(),
                 zero_u(),
@@ -348,14 +429,24 @@ pub fn linearise(model: &Model, valve: &ValveLinearisation, outputs: OutputSet) 
     if outputs.body_acceleration {
         let mut cd = zero_x();
         cd[nq] = 1.0;
-        rows.push((Signal::new("a_z", "m/s^2", "body vertical acceleration at the CG"), zero_x(), cd, zero_u(), zero_u()));
+        rows.push(OutputRow(
+            Signal::new("a_z", "m/s^2", "body vertical acceleration at the CG"),
+            zero_x(),
+            cd,
+            zero_u(),
+            zero_u(),
+        ));
     }
     if outputs.conductor_flows {
         for (c, cdp) in model.conductors.iter().enumerate() {
             let mut cd = zero_x();
             cd[lay.volume(c)] = 1.0;
-            rows.push((
-                Signal::new(format!("q_c_{}", cdp.name), "m^3/s", format!("flow through conductor {}", cdp.name)),
+            rows.push(OutputRow(
+                Signal::new(
+                    format!("q_c_{}", cdp.name),
+                    "m^3/s",
+                    format!("flow through conductor {}", cdp.name),
+                ),
                 zero_x(),
                 cd,
                 zero_u(),
@@ -369,8 +460,12 @@ pub fn linearise(model: &Model, valve: &ValveLinearisation, outputs: OutputSet) 
             for k in 0..nq {
                 cd[k] = so.w[(ui, k)];
             }
-            rows.push((
-                Signal::new(format!("q_v_{}", up.name), "m^3/s", format!("damper-valve flow of unit {} (volume 1 to 2)", up.name)),
+            rows.push(OutputRow(
+                Signal::new(
+                    format!("q_v_{}", up.name),
+                    "m^3/s",
+                    format!("damper-valve flow of unit {} (volume 1 to 2)", up.name),
+                ),
                 zero_x(),
                 cd,
                 zero_u(),
@@ -384,16 +479,24 @@ pub fn linearise(model: &Model, valve: &ValveLinearisation, outputs: OutputSet) 
             for k in 0..nq {
                 cx[k] = up.gas_pressure_slope() * so.w[(ui, k)];
             }
-            rows.push((
-                Signal::new(format!("P3_{}", up.name), "Pa", format!("gas pressure of unit {} (from static)", up.name)),
+            rows.push(OutputRow(
+                Signal::new(
+                    format!("P3_{}", up.name),
+                    "Pa",
+                    format!("gas pressure of unit {} (from static)", up.name),
+                ),
                 cx,
                 zero_x(),
                 zero_u(),
                 zero_u(),
             ));
             let (cx, cd) = p1_row(ui);
-            rows.push((
-                Signal::new(format!("P1_{}", up.name), "Pa", format!("oil pressure in volume 1 of unit {} (from static)", up.name)),
+            rows.push(OutputRow(
+                Signal::new(
+                    format!("P1_{}", up.name),
+                    "Pa",
+                    format!("oil pressure in volume 1 of unit {} (from static)", up.name),
+                ),
                 cx,
                 cd,
                 zero_u(),
@@ -424,11 +527,36 @@ pub fn linearise(model: &Model, valve: &ValveLinearisation, outputs: OutputSet) 
     let inputs = model
         .axles
         .iter()
-        .map(|a| Signal::new(format!("z_r_{}", a.name), "m", format!("road displacement under axle {}", a.name)))
+        .map(|a| {
+            Signal::new(
+                format!("z_r_{}", a.name),
+                "m",
+                format!("road displacement under axle {}", a.name),
+            )
+        })
         .collect();
     let outputs_sig = rows.into_iter().map(|r| r.0).collect();
     let ss = StateSpace::new(a, b, c, d, Some(e), states, inputs, outputs_sig)?;
-    Ok(Linearisation { state_space: ss, second_order: so, valve: valve.clone(), b_velocity: b1 })
+    Ok(Linearisation {
+        state_space: ss,
+        second_order: so,
+        valve: valve.clone(),
+        b_velocity: b1,
+    })
+}
+
+/// One output as `y = c_x·x + c_d·ẋ + d_0·u + d_1·u̇` in the unshifted states.
+struct OutputRow(Signal, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// Central-difference Jacobians of the nonlinear right-hand side.
+#[derive(Clone, Debug)]
+pub struct Jacobians {
+    /// ∂f/∂x.
+    pub x: Mat<f64>,
+    /// ∂f/∂z_r (road displacement), per axle.
+    pub zr: Mat<f64>,
+    /// ∂f/∂ż_r (road velocity), per axle.
+    pub zr_dot: Mat<f64>,
 }
 
 /// Names and units of the states, in [`StateLayout`] order.
@@ -439,28 +567,44 @@ pub fn state_signals(model: &Model, shifted: &[bool]) -> Vec<Signal> {
         Signal::new("theta", "rad", "body pitch (nose up positive)"),
     ];
     for a in &model.axles {
-        s.push(Signal::new(format!("z_u_{}", a.name), "m", format!("unsprung displacement of axle {}", a.name)));
+        s.push(Signal::new(
+            format!("z_u_{}", a.name),
+            "m",
+            format!("unsprung displacement of axle {}", a.name),
+        ));
     }
     for c in &model.conductors {
         s.push(Signal::new(
             format!("V_c_{}", c.name),
             "m^3",
-            format!("oil volume moved through conductor {} from {} to {}", c.name, model.units[c.from].name, model.units[c.to].name),
+            format!(
+                "oil volume moved through conductor {} from {} to {}",
+                c.name, model.units[c.from].name, model.units[c.to].name
+            ),
         ));
     }
     s.push(Signal::new("v_z", "m/s", "body heave velocity"));
     s.push(Signal::new("v_theta", "rad/s", "body pitch rate"));
     for a in &model.axles {
-        s.push(Signal::new(format!("v_u_{}", a.name), "m/s", format!("unsprung velocity of axle {}", a.name)));
+        s.push(Signal::new(
+            format!("v_u_{}", a.name),
+            "m/s",
+            format!("unsprung velocity of axle {}", a.name),
+        ));
     }
     for &c in &lay.flow_states {
         let cd = &model.conductors[c];
-        s.push(Signal::new(format!("q_c_{}", cd.name), "m^3/s", format!("flow through conductor {}", cd.name)));
+        s.push(Signal::new(
+            format!("q_c_{}", cd.name),
+            "m^3/s",
+            format!("flow through conductor {}", cd.name),
+        ));
     }
     for (sig, &sh) in s.iter_mut().zip(shifted) {
         if sh {
             sig.name.push('\'');
-            sig.description.push_str(", minus (B1 z_r): shifted because the tyres have damping");
+            sig.description
+                .push_str(", minus (B1 z_r): shifted because the tyres have damping");
         }
     }
     s
@@ -468,8 +612,14 @@ pub fn state_signals(model: &Model, shifted: &[bool]) -> Vec<Signal> {
 
 /// Central-difference Jacobians of the nonlinear right-hand side at state
 /// `x` and road input (`zr`, `zr_dot`): returns (∂f/∂x, ∂f/∂z_r, ∂f/∂ż_r).
-/// `rel_step` scales each perturbation by the variable's typical size.
-pub fn jacobian_fd(model: &Model, x: &[f64], zr: &[f64], zr_dot: &[f64], step: &dyn Fn(usize) -> f64) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>), hps_model::ModelError> {
+/// `step(j)` is the perturbation of state `j` (in its unit).
+pub fn jacobian_fd(
+    model: &Model,
+    x: &[f64],
+    zr: &[f64],
+    zr_dot: &[f64],
+    step: &dyn Fn(usize) -> f64,
+) -> Result<Jacobians, hps_model::ModelError> {
     let n = x.len();
     let na = zr.len();
     let mut ws = model.workspace();
@@ -512,5 +662,9 @@ pub fn jacobian_fd(model: &Model, x: &[f64], zr: &[f64], zr_dot: &[f64], step: &
             }
         }
     }
-    Ok((jx, jz, jv))
+    Ok(Jacobians {
+        x: jx,
+        zr: jz,
+        zr_dot: jv,
+    })
 }

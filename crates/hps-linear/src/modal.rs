@@ -57,13 +57,18 @@ pub struct Mode {
 /// All modes of the linear model, sorted by natural frequency.
 pub fn modes(model: &Model, lin: &Linearisation) -> Result<Vec<Mode>, LinearError> {
     let a = lin.state_space.a();
-    let evd = a.eigen().map_err(|_| LinearError::Singular("eigendecomposition failed"))?;
+    let evd = a
+        .eigen()
+        .map_err(|_| LinearError::Singular("eigendecomposition failed"))?;
     let vals = evd.S().column_vector();
     let vecs = evd.U();
     let so = &lin.second_order;
     let lay = &model.layout;
     let nq = lay.n_coords();
-    let names: Vec<String> = lin.state_space.states()[..nq].iter().map(|s| s.name.trim_end_matches('\'').to_string()).collect();
+    let names: Vec<String> = lin.state_space.states()[..nq]
+        .iter()
+        .map(|s| s.name.trim_end_matches('\'').to_string())
+        .collect();
     let mut out = Vec::new();
     for k in 0..vals.nrows() {
         let lam = vals[k];
@@ -97,7 +102,9 @@ pub fn modes(model: &Model, lin: &Linearisation) -> Result<Vec<Mode>, LinearErro
 
 fn classify(model: &Model, share: &[f64], phi: impl Fn(usize) -> c64) -> ModeKind {
     let lay = &model.layout;
-    let k = (0..share.len()).max_by(|&i, &j| share[i].total_cmp(&share[j])).unwrap_or(0);
+    let k = (0..share.len())
+        .max_by(|&i, &j| share[i].total_cmp(&share[j]))
+        .unwrap_or(0);
     if k == 0 {
         return ModeKind::BodyBounce;
     }

@@ -67,7 +67,12 @@ fn fd_step(model: &Model) -> impl Fn(usize) -> f64 + '_ {
 /// Largest entry-wise error of `fd` against `an`, relative to the largest
 /// entry of the matrix after scaling rows and columns to the states'
 /// natural units (so m³ and m columns compare fairly).
-fn scaled_error(an: &Mat<f64>, fd: &Mat<f64>, scale: &dyn Fn(usize) -> f64, col_scale: &dyn Fn(usize) -> f64) -> f64 {
+fn scaled_error(
+    an: &Mat<f64>,
+    fd: &Mat<f64>,
+    scale: &dyn Fn(usize) -> f64,
+    col_scale: &dyn Fn(usize) -> f64,
+) -> f64 {
     let mut max = 0.0f64;
     let mut err = 0.0f64;
     for i in 0..an.nrows() {
@@ -87,21 +92,46 @@ fn scaled_error(an: &Mat<f64>, fd: &Mat<f64>, scale: &dyn Fn(usize) -> f64, col_
 
 fn check_jacobian(v: &Vehicle) {
     let model = Model::new(v).unwrap();
-    let lin = linearise(&model, &ValveLinearisation::Tangent, OutputSet::tyre_forces_only()).unwrap();
+    let lin = linearise(
+        &model,
+        &ValveLinearisation::Tangent,
+        OutputSet::tyre_forces_only(),
+    )
+    .unwrap();
     let x0 = model.equilibrium();
     let na = model.axles.len();
-    let (ja, jz, jv) = jacobian_fd(&model, &x0, &vec![0.0; na], &vec![0.0; na], &fd_step(&model)).unwrap();
+    let jac = jacobian_fd(
+        &model,
+        &x0,
+        &vec![0.0; na],
+        &vec![0.0; na],
+        &fd_step(&model),
+    )
+    .unwrap();
+    let (ja, jz, jv) = (jac.x, jac.zr, jac.zr_dot);
     let step = fd_step(&model);
     let sc = |i: usize| step(i) * 1e10;
     let ss = &lin.state_space;
     let err_a = scaled_error(ss.a(), &ja, &sc, &sc);
-    assert!(err_a < 1e-6, "{}: A vs central differences, scaled error {err_a:e}", v.name);
+    assert!(
+        err_a < 1e-6,
+        "{}: A vs central differences, scaled error {err_a:e}",
+        v.name
+    );
     // B of the shifted realisation is B0 + A B1 (crate docs); B1 is ∂f/∂ż_r.
     let err_b1 = scaled_error(&lin.b_velocity, &jv, &sc, &|_| 1.0);
-    assert!(err_b1 < 1e-6, "{}: B1 vs central differences, scaled error {err_b1:e}", v.name);
+    assert!(
+        err_b1 < 1e-6,
+        "{}: B1 vs central differences, scaled error {err_b1:e}",
+        v.name
+    );
     let b_fd = &jz + ss.a() * &jv;
     let err_b = scaled_error(ss.b(), &b_fd, &sc, &|_| 1.0);
-    assert!(err_b < 1e-6, "{}: B vs central differences, scaled error {err_b:e}", v.name);
+    assert!(
+        err_b < 1e-6,
+        "{}: B vs central differences, scaled error {err_b:e}",
+        v.name
+    );
 }
 
 #[test]
@@ -126,12 +156,21 @@ fn jacobian_matches_central_differences_for_a_tridem_with_two_conductors() {
 fn a_is_non_singular_and_connected_dc_gains_vanish() {
     for v in [paper(), paper().unconnected(), tridem()] {
         let model = Model::new(&v).unwrap();
-        let lin = linearise(&model, &ValveLinearisation::Tangent, OutputSet::tyre_forces_only()).unwrap();
+        let lin = linearise(
+            &model,
+            &ValveLinearisation::Tangent,
+            OutputSet::tyre_forces_only(),
+        )
+        .unwrap();
         let ss = &lin.state_space;
         let ev = ss.a().eigenvalues().unwrap();
         let max = ev.iter().map(|l| l.norm()).fold(0.0, f64::max);
         let min = ev.iter().map(|l| l.norm()).fold(f64::INFINITY, f64::min);
-        assert!(min > 1e-6 * max, "{}: smallest |λ| {min:e} vs largest {max:e}", v.name);
+        assert!(
+            min > 1e-6 * max,
+            "{}: smallest |λ| {min:e} vs largest {max:e}",
+            v.name
+        );
         // DC gain −C A⁻¹ B + D.
         use faer::linalg::solvers::Solve;
         let dc = ss.d() - ss.c() * ss.a().partial_piv_lu().solve(ss.b());
@@ -140,14 +179,24 @@ fn a_is_non_singular_and_connected_dc_gains_vanish() {
             // Unconnected: statically indeterminate, finite non-zero diagonal
             // (MODEL.md §4.1: about 2e5 and 1e5 N/m for G22, G33).
             for i in 1..3 {
-                assert!(dc[(i, i)].abs() > 1e4 && dc[(i, i)].abs() < kt_max, "G{0}{0}(0) = {1}", i + 1, dc[(i, i)]);
+                assert!(
+                    dc[(i, i)].abs() > 1e4 && dc[(i, i)].abs() < kt_max,
+                    "G{0}{0}(0) = {1}",
+                    i + 1,
+                    dc[(i, i)]
+                );
             }
         } else {
             // Connected: the equaliser makes the truck statically determinate,
             // so every tyre-force DC gain is exactly zero (MODEL.md §3.6).
             for i in 0..dc.nrows() {
                 for j in 0..dc.ncols() {
-                    assert!(dc[(i, j)].abs() < 1e-6 * kt_max, "{}: DC gain ({i},{j}) = {}", v.name, dc[(i, j)]);
+                    assert!(
+                        dc[(i, j)].abs() < 1e-6 * kt_max,
+                        "{}: DC gain ({i},{j}) = {}",
+                        v.name,
+                        dc[(i, j)]
+                    );
                 }
             }
         }
@@ -161,7 +210,12 @@ fn unconnected_dc_gains_match_the_closed_form_of_a_rigid_body_on_springs() {
     // forces ΔF = K_diag (I − P) e, with P the projection onto the rigid
     // body motions (heave, pitch) in the K-weighted sense.
     let model = Model::new(&paper().unconnected()).unwrap();
-    let lin = linearise(&model, &ValveLinearisation::Tangent, OutputSet::tyre_forces_only()).unwrap();
+    let lin = linearise(
+        &model,
+        &ValveLinearisation::Tangent,
+        OutputSet::tyre_forces_only(),
+    )
+    .unwrap();
     use faer::linalg::solvers::Solve;
     let ss = &lin.state_space;
     let dc = ss.d() - ss.c() * ss.a().partial_piv_lu().solve(ss.b());
@@ -190,13 +244,22 @@ fn unconnected_dc_gains_match_the_closed_form_of_a_rigid_body_on_springs() {
             let e = if i == j { 1.0 } else { 0.0 };
             let expected = k[i] * (e - z - l[i] * th);
             let got = dc[(i, j)];
-            assert!((got - expected).abs() < 1e-8 * k[i], "G{}{}(0) = {got}, closed form {expected}", i + 1, j + 1);
+            assert!(
+                (got - expected).abs() < 1e-8 * k[i],
+                "G{}{}(0) = {got}, closed form {expected}",
+                i + 1,
+                j + 1
+            );
         }
     }
 }
 
 fn find(modes: &[hps_linear::Mode], kind: &ModeKind) -> hps_linear::Mode {
-    modes.iter().find(|m| &m.kind == kind).cloned().unwrap_or_else(|| panic!("no mode {kind:?} in {modes:#?}"))
+    modes
+        .iter()
+        .find(|m| &m.kind == kind)
+        .cloned()
+        .unwrap_or_else(|| panic!("no mode {kind:?} in {modes:#?}"))
 }
 
 #[test]
@@ -205,7 +268,12 @@ fn paper_modes_lie_in_the_model_md_ranges() {
     // (under the equivalent valve linearisation; here harmonic at 0.05 m/s).
     for v in [paper(), paper().unconnected()] {
         let model = Model::new(&v).unwrap();
-        let lin = linearise(&model, &ValveLinearisation::harmonic_stroke_velocity(&model, 0.05), OutputSet::all()).unwrap();
+        let lin = linearise(
+            &model,
+            &ValveLinearisation::harmonic_stroke_velocity(&model, 0.05),
+            OutputSet::all(),
+        )
+        .unwrap();
         let ms = modes(&model, &lin).unwrap();
         let bounce = find(&ms, &ModeKind::BodyBounce).natural_hz;
         let pitch = find(&ms, &ModeKind::Pitch).natural_hz;
@@ -227,19 +295,39 @@ fn small_diameter_eigenvalues_tend_to_the_unconnected_ones() {
     // Limit case: G_c ∝ d⁴ → 0 decouples the units; every unconnected
     // eigenvalue reappears, plus one slow real conductor mode.
     let unc = Model::new(&paper().unconnected()).unwrap();
-    let ev_u = linearise(&unc, &ValveLinearisation::Tangent, OutputSet::default()).unwrap().state_space.a().eigenvalues().unwrap();
+    let ev_u = linearise(&unc, &ValveLinearisation::Tangent, OutputSet::default())
+        .unwrap()
+        .state_space
+        .a()
+        .eigenvalues()
+        .unwrap();
     let mut prev_err = f64::INFINITY;
     for d in [4e-3, 1e-3, 2.5e-4] {
         let con = Model::new(&paper().with_conductor_diameter(d).unwrap()).unwrap();
-        let ev_c = linearise(&con, &ValveLinearisation::Tangent, OutputSet::default()).unwrap().state_space.a().eigenvalues().unwrap();
+        let ev_c = linearise(&con, &ValveLinearisation::Tangent, OutputSet::default())
+            .unwrap()
+            .state_space
+            .a()
+            .eigenvalues()
+            .unwrap();
         let err = ev_u
             .iter()
-            .map(|lu| ev_c.iter().map(|lc| (lc - lu).norm() / lu.norm()).fold(f64::INFINITY, f64::min))
+            .map(|lu| {
+                ev_c.iter()
+                    .map(|lc| (lc - lu).norm() / lu.norm())
+                    .fold(f64::INFINITY, f64::min)
+            })
             .fold(0.0, f64::max);
-        assert!(err < prev_err, "d = {d}: error {err:e} did not shrink (was {prev_err:e})");
+        assert!(
+            err < prev_err,
+            "d = {d}: error {err:e} did not shrink (was {prev_err:e})"
+        );
         prev_err = err;
     }
-    assert!(prev_err < 1e-6, "at d = 0.25 mm the eigenvalues differ by {prev_err:e}");
+    assert!(
+        prev_err < 1e-6,
+        "at d = 0.25 mm the eigenvalues differ by {prev_err:e}"
+    );
 }
 
 #[test]
@@ -248,12 +336,27 @@ fn anti_phase_hop_loses_damping_as_the_conductor_grows() {
     // under an equivalent (here harmonic, 0.05 m/s) valve linearisation.
     let zeta = |d: f64| {
         let model = Model::new(&paper().with_conductor_diameter(d).unwrap()).unwrap();
-        let lin = linearise(&model, &ValveLinearisation::harmonic_stroke_velocity(&model, 0.05), OutputSet::default()).unwrap();
-        find(&modes(&model, &lin).unwrap(), &ModeKind::GroupAntiPhase("tandem".into())).damping_ratio
+        let lin = linearise(
+            &model,
+            &ValveLinearisation::harmonic_stroke_velocity(&model, 0.05),
+            OutputSet::default(),
+        )
+        .unwrap();
+        find(
+            &modes(&model, &lin).unwrap(),
+            &ModeKind::GroupAntiPhase("tandem".into()),
+        )
+        .damping_ratio
     };
     let (z10, z20, z30) = (zeta(0.01), zeta(0.02), zeta(0.03));
-    assert!(z10 > 0.15 && z20 < 0.1 && z30 < 0.03, "ζ = {z10}, {z20}, {z30}");
-    assert!(z10 > 2.0 * z20 && z20 > 2.0 * z30, "ζ = {z10}, {z20}, {z30}");
+    assert!(
+        z10 > 0.15 && z20 < 0.1 && z30 < 0.03,
+        "ζ = {z10}, {z20}, {z30}"
+    );
+    assert!(
+        z10 > 2.0 * z20 && z20 > 2.0 * z30,
+        "ζ = {z10}, {z20}, {z30}"
+    );
 }
 
 #[test]
@@ -262,19 +365,35 @@ fn strut_force_output_equals_tyre_force_minus_unsprung_inertia() {
     let model = Model::new(&everything_on(paper())).unwrap();
     let lin = linearise(&model, &ValveLinearisation::Tangent, OutputSet::all()).unwrap();
     let ss = &lin.state_space;
-    let x: Vec<f64> = (0..ss.n_states()).map(|i| ((i * 37 % 11) as f64 - 5.0) * 1e-3).collect();
+    let x: Vec<f64> = (0..ss.n_states())
+        .map(|i| ((i * 37 % 11) as f64 - 5.0) * 1e-3)
+        .collect();
     let u = [1e-3, -2e-3, 5e-4];
     let y = |row: usize| -> f64 {
-        (0..ss.n_states()).map(|j| ss.c()[(row, j)] * x[j]).sum::<f64>() + (0..3).map(|j| ss.d()[(row, j)] * u[j]).sum::<f64>()
+        (0..ss.n_states())
+            .map(|j| ss.c()[(row, j)] * x[j])
+            .sum::<f64>()
+            + (0..3).map(|j| ss.d()[(row, j)] * u[j]).sum::<f64>()
     };
-    let xdot: Vec<f64> =
-        (0..ss.n_states()).map(|i| (0..ss.n_states()).map(|j| ss.a()[(i, j)] * x[j]).sum::<f64>() + (0..3).map(|j| ss.b()[(i, j)] * u[j]).sum::<f64>()).collect();
+    let xdot: Vec<f64> = (0..ss.n_states())
+        .map(|i| {
+            (0..ss.n_states())
+                .map(|j| ss.a()[(i, j)] * x[j])
+                .sum::<f64>()
+                + (0..3).map(|j| ss.b()[(i, j)] * u[j]).sum::<f64>()
+        })
+        .collect();
     // With tyre damping the velocity states are shifted: ż_u = v' + B1 z_r terms,
     // so z̈_u is the derivative of the velocity state (u̇ = 0 here).
     for (ai, a) in model.axles.iter().enumerate() {
         let ft = y(ss.output_index(&format!("F_t_{}", a.name)).unwrap());
         let fs = y(ss.output_index(&format!("F_s_{}", a.name)).unwrap());
         let acc = xdot[model.layout.n_coords() + model.layout.z_u(ai)];
-        assert!((ft - fs - a.m_u * acc).abs() < 1e-9 * ft.abs().max(fs.abs()), "axle {}: {ft} − {fs} vs {}", a.name, a.m_u * acc);
+        assert!(
+            (ft - fs - a.m_u * acc).abs() < 1e-9 * ft.abs().max(fs.abs()),
+            "axle {}: {ft} − {fs} vs {}",
+            a.name,
+            a.m_u * acc
+        );
     }
 }

@@ -31,8 +31,16 @@ pub struct Signal {
 }
 
 impl Signal {
-    pub fn new(name: impl Into<String>, unit: impl Into<String>, description: impl Into<String>) -> Self {
-        Signal { name: name.into(), unit: unit.into(), description: description.into() }
+    pub fn new(
+        name: impl Into<String>,
+        unit: impl Into<String>,
+        description: impl Into<String>,
+    ) -> Self {
+        Signal {
+            name: name.into(),
+            unit: unit.into(),
+            description: description.into(),
+        }
     }
 }
 
@@ -40,9 +48,19 @@ impl Signal {
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum LtiError {
     #[error("state-space matrix {matrix} is {rows}x{cols}, expected {exp_rows}x{exp_cols}")]
-    Shape { matrix: &'static str, rows: usize, cols: usize, exp_rows: usize, exp_cols: usize },
+    Shape {
+        matrix: &'static str,
+        rows: usize,
+        cols: usize,
+        exp_rows: usize,
+        exp_cols: usize,
+    },
     #[error("state-space matrix {matrix} has a non-finite entry at ({row}, {col})")]
-    NonFinite { matrix: &'static str, row: usize, col: usize },
+    NonFinite {
+        matrix: &'static str,
+        row: usize,
+        col: usize,
+    },
 }
 
 /// A named continuous-time state-space model (see the crate docs for the form).
@@ -76,9 +94,13 @@ impl StateSpace {
     ) -> Result<Self, LtiError> {
         let (n, m, p) = (states.len(), inputs.len(), outputs.len());
         let e = e.unwrap_or_else(|| Mat::zeros(p, m));
-        for (name, mat, r, c_) in
-            [("A", &a, n, n), ("B", &b, n, m), ("C", &c, p, n), ("D", &d, p, m), ("E", &e, p, m)]
-        {
+        for (name, mat, r, c_) in [
+            ("A", &a, n, n),
+            ("B", &b, n, m),
+            ("C", &c, p, n),
+            ("D", &d, p, m),
+            ("E", &e, p, m),
+        ] {
             if mat.nrows() != r || mat.ncols() != c_ {
                 return Err(LtiError::Shape {
                     matrix: name,
@@ -91,12 +113,25 @@ impl StateSpace {
             for j in 0..mat.ncols() {
                 for i in 0..mat.nrows() {
                     if !mat[(i, j)].is_finite() {
-                        return Err(LtiError::NonFinite { matrix: name, row: i, col: j });
+                        return Err(LtiError::NonFinite {
+                            matrix: name,
+                            row: i,
+                            col: j,
+                        });
                     }
                 }
             }
         }
-        Ok(StateSpace { a, b, c, d, e, states, inputs, outputs })
+        Ok(StateSpace {
+            a,
+            b,
+            c,
+            d,
+            e,
+            states,
+            inputs,
+            outputs,
+        })
     }
 
     pub fn a(&self) -> &Mat<f64> {
@@ -164,7 +199,9 @@ impl StateSpace {
     /// A serialisable copy with row-major nested vectors, for JSON export.
     pub fn to_export(&self) -> StateSpaceExport {
         let rows = |m: &Mat<f64>| -> Vec<Vec<f64>> {
-            (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()
+            (0..m.nrows())
+                .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+                .collect()
         };
         StateSpaceExport {
             a: rows(&self.a),
@@ -224,12 +261,35 @@ mod tests {
             vec![sig("y")],
         )
         .unwrap_err();
-        assert!(matches!(err, LtiError::Shape { matrix: "B", rows: 3, .. }));
+        assert!(matches!(
+            err,
+            LtiError::Shape {
+                matrix: "B",
+                rows: 3,
+                ..
+            }
+        ));
         let mut bad = a.clone();
         bad[(1, 0)] = f64::NAN;
-        let err = StateSpace::new(bad, b.clone(), c.clone(), d.clone(), None, st.clone(), vec![sig("u")], vec![sig("y")])
-            .unwrap_err();
-        assert_eq!(err, LtiError::NonFinite { matrix: "A", row: 1, col: 0 });
+        let err = StateSpace::new(
+            bad,
+            b.clone(),
+            c.clone(),
+            d.clone(),
+            None,
+            st.clone(),
+            vec![sig("u")],
+            vec![sig("y")],
+        )
+        .unwrap_err();
+        assert_eq!(
+            err,
+            LtiError::NonFinite {
+                matrix: "A",
+                row: 1,
+                col: 0
+            }
+        );
         let ok = StateSpace::new(a, b, c, d, None, st, vec![sig("u")], vec![sig("y")]).unwrap();
         assert!(ok.is_proper());
         assert_eq!(ok.to_export().a.len(), 2);

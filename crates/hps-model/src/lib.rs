@@ -9,7 +9,9 @@ pub mod model;
 pub mod valve;
 pub mod vehicle;
 
-pub use model::{AxleParams, ConductorParams, Internals, Model, ModelError, StateLayout, UnitParams};
+pub use model::{
+    AxleParams, ConductorParams, Internals, Model, ModelError, StateLayout, UnitParams,
+};
 pub use valve::ValveLaw;
 pub use vehicle::{Vehicle, VehicleError};
 

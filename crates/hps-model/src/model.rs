@@ -148,7 +148,10 @@ impl StateLayout {
         self.n_coords() + k
     }
     pub fn flow(&self, conductor: usize) -> Option<usize> {
-        self.flow_states.iter().position(|&c| c == conductor).map(|i| self.n_coords() + self.n_mech() + i)
+        self.flow_states
+            .iter()
+            .position(|&c| c == conductor)
+            .map(|i| self.n_coords() + self.n_mech() + i)
     }
 }
 
@@ -225,7 +228,13 @@ impl Model {
         let rho = vehicle.oil.density_kg_per_m3;
         let mu = vehicle.oil.viscosity_pa_s;
         let unit_of_axle: Vec<usize> = (0..vehicle.axles.len())
-            .map(|ai| vehicle.units.iter().position(|u| u.axle == vehicle.axles[ai].name).expect("validated"))
+            .map(|ai| {
+                vehicle
+                    .units
+                    .iter()
+                    .position(|u| u.axle == vehicle.axles[ai].name)
+                    .expect("validated")
+            })
             .collect();
         let strut0: Vec<f64> = vehicle
             .axles
@@ -233,8 +242,18 @@ impl Model {
             .map(|a| (a.static_load_kg - a.unsprung_mass_kg) * G)
             .collect();
         let total_strut: f64 = strut0.iter().sum();
-        let x_g = vehicle.axles.iter().zip(&strut0).map(|(a, f)| a.position_m * f).sum::<f64>() / total_strut;
-        let body_mass = vehicle.axles.iter().map(|a| a.static_load_kg - a.unsprung_mass_kg).sum::<f64>();
+        let x_g = vehicle
+            .axles
+            .iter()
+            .zip(&strut0)
+            .map(|(a, f)| a.position_m * f)
+            .sum::<f64>()
+            / total_strut;
+        let body_mass = vehicle
+            .axles
+            .iter()
+            .map(|a| a.static_load_kg - a.unsprung_mass_kg)
+            .sum::<f64>();
         let axles: Vec<AxleParams> = vehicle
             .axles
             .iter()
@@ -292,7 +311,11 @@ impl Model {
                 });
             }
             let d = c.diameter_m;
-            let inertance = if c.inertance { rho * c.length_m / (std::f64::consts::PI * d * d / 4.0) } else { 0.0 };
+            let inertance = if c.inertance {
+                rho * c.length_m / (std::f64::consts::PI * d * d / 4.0)
+            } else {
+                0.0
+            };
             conductors.push(ConductorParams {
                 name: c.name.clone(),
                 from,
@@ -307,7 +330,9 @@ impl Model {
         let layout = StateLayout {
             n_axles: axles.len(),
             n_conductors: conductors.len(),
-            flow_states: (0..conductors.len()).filter(|&c| conductors[c].flow_state).collect(),
+            flow_states: (0..conductors.len())
+                .filter(|&c| conductors[c].flow_state)
+                .collect(),
         };
         let coupled_inertia = units.iter().any(|u| u.fp_mass > 0.0);
         Ok(Model {
@@ -375,11 +400,21 @@ impl Model {
     /// Evaluates every internal variable and the state derivative `dx` at state
     /// `x` with road heights `zr` (m) and road velocities `zr_dot` (m/s) under
     /// each axle, measured from the static road.
-    pub fn rhs(&self, x: &[f64], zr: &[f64], zr_dot: &[f64], ws: &mut Internals, dx: &mut [f64]) -> Result<(), ModelError> {
+    pub fn rhs(
+        &self,
+        x: &[f64],
+        zr: &[f64],
+        zr_dot: &[f64],
+        ws: &mut Internals,
+        dx: &mut [f64],
+    ) -> Result<(), ModelError> {
         let lay = &self.layout;
         let na = self.axles.len();
         if zr.len() != na || zr_dot.len() != na {
-            return Err(ModelError::InputLength { got: zr.len().min(zr_dot.len()), expected: na });
+            return Err(ModelError::InputLength {
+                got: zr.len().min(zr_dot.len()),
+                expected: na,
+            });
         }
         let nm = lay.n_mech();
         let nq = lay.n_coords();
@@ -397,11 +432,13 @@ impl Model {
                 dv -= self.incidence(ui, c) * x[lay.volume(c)];
             }
             ws.gas_dv[ui] = dv;
-            ws.p3_abs[ui] = up.gas_pressure(dv).ok_or_else(|| ModelError::GasExhausted {
-                unit: up.name.clone(),
-                dv,
-                v30: up.v30,
-            })?;
+            ws.p3_abs[ui] = up
+                .gas_pressure(dv)
+                .ok_or_else(|| ModelError::GasExhausted {
+                    unit: up.name.clone(),
+                    dv,
+                    v30: up.v30,
+                })?;
         }
         // Conductor flows: states, or the root of the monotone algebraic equation.
         for (k, &c) in lay.flow_states.iter().enumerate() {
@@ -419,7 +456,9 @@ impl Model {
         }
         // Tyres.
         for (ai, a) in self.axles.iter().enumerate() {
-            let raw = a.k_t * (zr[ai] - x[lay.z_u(ai)]) + a.f_t0 + a.c_t * (zr_dot[ai] - x[nq + lay.z_u(ai)]);
+            let raw = a.k_t * (zr[ai] - x[lay.z_u(ai)])
+                + a.f_t0
+                + a.c_t * (zr_dot[ai] - x[nq + lay.z_u(ai)]);
             ws.lifted_off[ai] = raw < 0.0;
             ws.tyre_force[ai] = raw.max(0.0);
         }
@@ -563,14 +602,22 @@ impl Model {
             q
         };
         if n_alg == 1 {
-            let c = (0..nc).find(|c| !self.conductors[*c].flow_state).expect("one algebraic conductor");
+            let c = (0..nc)
+                .find(|c| !self.conductors[*c].flow_state)
+                .expect("one algebraic conductor");
             let cd = &self.conductors[c];
             let (i, j) = (cd.from, cd.to);
             let (ai, aj) = (base_flow(ws, i), base_flow(ws, j));
-            let (pi, pj) = (self.static_side_pressure(i, ws.p3_abs[i]), self.static_side_pressure(j, ws.p3_abs[j]));
+            let (pi, pj) = (
+                self.static_side_pressure(i, ws.p3_abs[i]),
+                self.static_side_pressure(j, ws.p3_abs[j]),
+            );
             let (vi, vj) = (&self.units[i].valve, &self.units[j].valve);
             // g(q) increasing; q leaves unit i (its valve flow falls) and enters j.
-            let g = |q: f64| q / cd.conductance - (pi + vi.pressure_drop(ai - q)) + (pj + vj.pressure_drop(aj + q));
+            let g = |q: f64| {
+                q / cd.conductance - (pi + vi.pressure_drop(ai - q))
+                    + (pj + vj.pressure_drop(aj + q))
+            };
             let dg = |q: f64| 1.0 / cd.conductance + vi.slope(ai - q) + vj.slope(aj + q);
             let s_min = 1.0 / cd.conductance + vi.min_slope() + vj.min_slope();
             ws.conductor_flow[c] = monotone_root(g, dg, s_min, ws.guess[c]);
@@ -584,10 +631,14 @@ impl Model {
     /// units): damped Newton on the convex potential, with faer for the
     /// symmetric positive definite Newton system.
     fn solve_algebraic_network(&self, ws: &mut Internals) {
-        let alg: Vec<usize> = (0..self.conductors.len()).filter(|&c| !self.conductors[c].flow_state).collect();
+        let alg: Vec<usize> = (0..self.conductors.len())
+            .filter(|&c| !self.conductors[c].flow_state)
+            .collect();
         let n = alg.len();
         let units = self.units.len();
-        let pbase: Vec<f64> = (0..units).map(|u| self.static_side_pressure(u, ws.p3_abs[u])).collect();
+        let pbase: Vec<f64> = (0..units)
+            .map(|u| self.static_side_pressure(u, ws.p3_abs[u]))
+            .collect();
         let mut base = vec![0.0; units];
         for u in 0..units {
             base[u] = self.units[u].area * ws.stroke_rate[u];
@@ -597,7 +648,14 @@ impl Model {
         }
         let flows = |q: &[f64]| -> Vec<f64> {
             (0..units)
-                .map(|u| base[u] - alg.iter().zip(q).map(|(&c, qc)| self.incidence(u, c) * qc).sum::<f64>())
+                .map(|u| {
+                    base[u]
+                        - alg
+                            .iter()
+                            .zip(q)
+                            .map(|(&c, qc)| self.incidence(u, c) * qc)
+                            .sum::<f64>()
+                })
                 .collect()
         };
         let potential = |q: &[f64]| -> f64 {
@@ -605,9 +663,14 @@ impl Model {
             let mut phi = 0.0;
             for (k, &c) in alg.iter().enumerate() {
                 phi += q[k] * q[k] / (2.0 * self.conductors[c].conductance);
-                phi -= q[k] * (0..units).map(|u| self.incidence(u, c) * pbase[u]).sum::<f64>();
+                phi -= q[k]
+                    * (0..units)
+                        .map(|u| self.incidence(u, c) * pbase[u])
+                        .sum::<f64>();
             }
-            phi + (0..units).map(|u| self.units[u].valve.potential(qv[u])).sum::<f64>()
+            phi + (0..units)
+                .map(|u| self.units[u].valve.potential(qv[u]))
+                .sum::<f64>()
         };
         let mut q: Vec<f64> = alg.iter().map(|&c| ws.guess[c]).collect();
         for _ in 0..100 {
@@ -617,13 +680,16 @@ impl Model {
             for (a, &ca) in alg.iter().enumerate() {
                 let mut r = q[a] / self.conductors[ca].conductance;
                 for u in 0..units {
-                    r -= self.incidence(u, ca) * (pbase[u] + self.units[u].valve.pressure_drop(qv[u]));
+                    r -= self.incidence(u, ca)
+                        * (pbase[u] + self.units[u].valve.pressure_drop(qv[u]));
                 }
                 grad[(a, 0)] = r;
                 hess[(a, a)] += 1.0 / self.conductors[ca].conductance;
                 for (b, &cb) in alg.iter().enumerate() {
                     for u in 0..units {
-                        hess[(a, b)] += self.incidence(u, ca) * self.incidence(u, cb) * self.units[u].valve.slope(qv[u]);
+                        hess[(a, b)] += self.incidence(u, ca)
+                            * self.incidence(u, cb)
+                            * self.units[u].valve.slope(qv[u]);
                     }
                 }
             }
@@ -657,7 +723,12 @@ impl Model {
     }
 
     /// Full internal state at `x` (allocates a workspace; for reports and tests).
-    pub fn internals(&self, x: &[f64], zr: &[f64], zr_dot: &[f64]) -> Result<Internals, ModelError> {
+    pub fn internals(
+        &self,
+        x: &[f64],
+        zr: &[f64],
+        zr_dot: &[f64],
+    ) -> Result<Internals, ModelError> {
         let mut ws = self.workspace();
         let mut dx = vec![0.0; self.n_states()];
         self.rhs(x, zr, zr_dot, &mut ws, &mut dx)?;
@@ -669,14 +740,23 @@ impl Model {
 /// by Newton's method inside a bracket that monotonicity gives at once:
 /// the root lies between 0 and `−g(0)/s_min`. Bisection replaces any Newton
 /// step that leaves the bracket, so it never diverges.
-pub fn monotone_root(g: impl Fn(f64) -> f64, dg: impl Fn(f64) -> f64, s_min: f64, guess: f64) -> f64 {
+pub fn monotone_root(
+    g: impl Fn(f64) -> f64,
+    dg: impl Fn(f64) -> f64,
+    s_min: f64,
+    guess: f64,
+) -> f64 {
     let g0 = g(0.0);
     if g0 == 0.0 {
         return 0.0;
     }
     let far = -g0 / s_min;
     let (mut lo, mut hi) = if g0 < 0.0 { (0.0, far) } else { (far, 0.0) };
-    let mut q = if guess > lo && guess < hi { guess } else { 0.5 * (lo + hi) };
+    let mut q = if guess > lo && guess < hi {
+        guess
+    } else {
+        0.5 * (lo + hi)
+    };
     for _ in 0..200 {
         let gq = g(q);
         if gq == 0.0 {
@@ -691,7 +771,9 @@ pub fn monotone_root(g: impl Fn(f64) -> f64, dg: impl Fn(f64) -> f64, s_min: f64
         if !(next > lo && next < hi) {
             next = 0.5 * (lo + hi);
         }
-        if (next - q).abs() <= 1e-15 * q.abs().max(1e-300) || hi - lo <= 4.0 * f64::EPSILON * hi.abs().max(lo.abs()) {
+        if (next - q).abs() <= 1e-15 * q.abs().max(1e-300)
+            || hi - lo <= 4.0 * f64::EPSILON * hi.abs().max(lo.abs())
+        {
             return next;
         }
         q = next;

@@ -24,7 +24,13 @@ pub struct ValveLaw {
 
 impl ValveLaw {
     /// From the valve, the piston area (m²), the floating-piston friction and the oil.
-    pub fn new(valve: &Valve, piston_area: f64, fp_friction: &Friction, rho: f64, mu: f64) -> ValveLaw {
+    pub fn new(
+        valve: &Valve,
+        piston_area: f64,
+        fp_friction: &Friction,
+        rho: f64,
+        mu: f64,
+    ) -> ValveLaw {
         let cd = valve.discharge_coefficient;
         let av = valve.area_m2;
         let d_h = (4.0 * av / std::f64::consts::PI).sqrt();

@@ -131,7 +131,10 @@ pub struct Friction {
 
 impl Default for Friction {
     fn default() -> Self {
-        Friction { force_n: 0.0, smoothing_velocity_m_per_s: default_friction_velocity() }
+        Friction {
+            force_n: 0.0,
+            smoothing_velocity_m_per_s: default_friction_velocity(),
+        }
     }
 }
 
@@ -191,16 +194,30 @@ pub enum VehicleError {
     #[error("vehicle file is not valid: {0}")]
     Json(String),
     #[error("{field} = {value}: expected {expected}")]
-    Value { field: String, value: String, expected: String },
+    Value {
+        field: String,
+        value: String,
+        expected: String,
+    },
     #[error(
         "units {a} and {b} are joined by conductor {conductor} but their static pressures differ \
          ({pa:.6e} Pa vs {pb:.6e} Pa): connected units must have equal static pressure"
     )]
-    UnequalPressure { conductor: String, a: String, b: String, pa: f64, pb: f64 },
+    UnequalPressure {
+        conductor: String,
+        a: String,
+        b: String,
+        pa: f64,
+        pb: f64,
+    },
 }
 
 fn bad(field: impl Into<String>, value: impl std::fmt::Display, expected: &str) -> VehicleError {
-    VehicleError::Value { field: field.into(), value: value.to_string(), expected: expected.into() }
+    VehicleError::Value {
+        field: field.into(),
+        value: value.to_string(),
+        expected: expected.into(),
+    }
 }
 
 fn positive(field: String, v: f64, unit: &str) -> Result<(), VehicleError> {
@@ -215,14 +232,19 @@ fn non_negative(field: String, v: f64, unit: &str) -> Result<(), VehicleError> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(bad(field, v, &format!("a non-negative finite value in {unit}")))
+        Err(bad(
+            field,
+            v,
+            &format!("a non-negative finite value in {unit}"),
+        ))
     }
 }
 
 impl Vehicle {
     /// Parses and validates a vehicle from JSON text. Unknown fields are rejected.
     pub fn from_json_str(text: &str) -> Result<Vehicle, VehicleError> {
-        let v: Vehicle = serde_json::from_str(text).map_err(|e| VehicleError::Json(e.to_string()))?;
+        let v: Vehicle =
+            serde_json::from_str(text).map_err(|e| VehicleError::Json(e.to_string()))?;
         v.validate()?;
         Ok(v)
     }
@@ -272,7 +294,11 @@ impl Vehicle {
 
     /// Checks every value; the first problem found is returned.
     pub fn validate(&self) -> Result<(), VehicleError> {
-        positive("body.pitch_inertia_kg_m2".into(), self.body.pitch_inertia_kg_m2, "kg m^2")?;
+        positive(
+            "body.pitch_inertia_kg_m2".into(),
+            self.body.pitch_inertia_kg_m2,
+            "kg m^2",
+        )?;
         if self.axles.len() < 2 {
             return Err(bad("axles", self.axles.len(), "at least two axles"));
         }
@@ -280,22 +306,38 @@ impl Vehicle {
         for (i, a) in self.axles.iter().enumerate() {
             let f = |s: &str| format!("axles[{i}].{s}");
             if !a.position_m.is_finite() || a.position_m <= prev {
-                return Err(bad(f("position_m"), a.position_m, "a finite position in m, increasing from front to rear"));
+                return Err(bad(
+                    f("position_m"),
+                    a.position_m,
+                    "a finite position in m, increasing from front to rear",
+                ));
             }
             prev = a.position_m;
             positive(f("static_load_kg"), a.static_load_kg, "kg")?;
             positive(f("unsprung_mass_kg"), a.unsprung_mass_kg, "kg")?;
             if a.unsprung_mass_kg >= a.static_load_kg {
-                return Err(bad(f("unsprung_mass_kg"), a.unsprung_mass_kg, "less than the axle's static_load_kg"));
+                return Err(bad(
+                    f("unsprung_mass_kg"),
+                    a.unsprung_mass_kg,
+                    "less than the axle's static_load_kg",
+                ));
             }
             positive(f("tyre.stiffness_n_per_m"), a.tyre.stiffness_n_per_m, "N/m")?;
-            non_negative(f("tyre.damping_n_s_per_m"), a.tyre.damping_n_s_per_m, "N s/m")?;
+            non_negative(
+                f("tyre.damping_n_s_per_m"),
+                a.tyre.damping_n_s_per_m,
+                "N s/m",
+            )?;
             if self.axles[..i].iter().any(|b| b.name == a.name) {
                 return Err(bad(f("name"), &a.name, "a unique axle name"));
             }
         }
         if self.axles[0].position_m != 0.0 {
-            return Err(bad("axles[0].position_m", self.axles[0].position_m, "0 m (positions are measured from the front axle)"));
+            return Err(bad(
+                "axles[0].position_m",
+                self.axles[0].position_m,
+                "0 m (positions are measured from the front axle)",
+            ));
         }
         let mut unit_of_axle = vec![None; self.axles.len()];
         for (i, u) in self.units.iter().enumerate() {
@@ -304,7 +346,11 @@ impl Vehicle {
                 return Err(bad(f("axle"), &u.axle, "the name of an axle in `axles`"));
             };
             if unit_of_axle[ai].is_some() {
-                return Err(bad(f("axle"), &u.axle, "an axle that no other unit carries (one unit per axle)"));
+                return Err(bad(
+                    f("axle"),
+                    &u.axle,
+                    "an axle that no other unit carries (one unit per axle)",
+                ));
             }
             unit_of_axle[ai] = Some(i);
             if self.units[..i].iter().any(|b| b.name == u.name) {
@@ -313,33 +359,73 @@ impl Vehicle {
             positive(f("piston_area_m2"), u.piston_area_m2, "m^2")?;
             positive(f("gas_volume_m3"), u.gas_volume_m3, "m^3")?;
             if !(u.polytropic_index.is_finite() && (1.0..=2.0).contains(&u.polytropic_index)) {
-                return Err(bad(f("polytropic_index"), u.polytropic_index, "a polytropic index between 1.0 and 2.0"));
+                return Err(bad(
+                    f("polytropic_index"),
+                    u.polytropic_index,
+                    "a polytropic index between 1.0 and 2.0",
+                ));
             }
-            positive(f("valve.discharge_coefficient"), u.valve.discharge_coefficient, "(dimensionless)")?;
+            positive(
+                f("valve.discharge_coefficient"),
+                u.valve.discharge_coefficient,
+                "(dimensionless)",
+            )?;
             if u.valve.discharge_coefficient > 1.0 {
-                return Err(bad(f("valve.discharge_coefficient"), u.valve.discharge_coefficient, "at most 1"));
+                return Err(bad(
+                    f("valve.discharge_coefficient"),
+                    u.valve.discharge_coefficient,
+                    "at most 1",
+                ));
             }
             positive(f("valve.area_m2"), u.valve.area_m2, "m^2")?;
-            positive(f("valve.laminar_reynolds"), u.valve.laminar_reynolds, "(dimensionless)")?;
-            non_negative(f("floating_piston.mass_kg"), u.floating_piston.mass_kg, "kg")?;
-            non_negative(f("floating_piston.friction.force_n"), u.floating_piston.friction.force_n, "N")?;
+            positive(
+                f("valve.laminar_reynolds"),
+                u.valve.laminar_reynolds,
+                "(dimensionless)",
+            )?;
+            non_negative(
+                f("floating_piston.mass_kg"),
+                u.floating_piston.mass_kg,
+                "kg",
+            )?;
+            non_negative(
+                f("floating_piston.friction.force_n"),
+                u.floating_piston.friction.force_n,
+                "N",
+            )?;
             positive(
                 f("floating_piston.friction.smoothing_velocity_m_per_s"),
                 u.floating_piston.friction.smoothing_velocity_m_per_s,
                 "m/s",
             )?;
             non_negative(f("seal_friction.force_n"), u.seal_friction.force_n, "N")?;
-            positive(f("seal_friction.smoothing_velocity_m_per_s"), u.seal_friction.smoothing_velocity_m_per_s, "m/s")?;
+            positive(
+                f("seal_friction.smoothing_velocity_m_per_s"),
+                u.seal_friction.smoothing_velocity_m_per_s,
+                "m/s",
+            )?;
             if let Some([lo, hi]) = u.stroke_limits_m {
                 if !(lo.is_finite() && hi.is_finite() && lo < 0.0 && hi > 0.0) {
-                    return Err(bad(f("stroke_limits_m"), format!("[{lo}, {hi}]"), "[rebound < 0, compression > 0] in m"));
+                    return Err(bad(
+                        f("stroke_limits_m"),
+                        format!("[{lo}, {hi}]"),
+                        "[rebound < 0, compression > 0] in m",
+                    ));
                 }
             }
         }
         if let Some(ai) = unit_of_axle.iter().position(Option::is_none) {
-            return Err(bad("units", format!("no unit for axle {}", self.axles[ai].name), "one HP unit for every axle"));
+            return Err(bad(
+                "units",
+                format!("no unit for axle {}", self.axles[ai].name),
+                "one HP unit for every axle",
+            ));
         }
-        positive("oil.density_kg_per_m3".into(), self.oil.density_kg_per_m3, "kg/m^3")?;
+        positive(
+            "oil.density_kg_per_m3".into(),
+            self.oil.density_kg_per_m3,
+            "kg/m^3",
+        )?;
         positive("oil.viscosity_pa_s".into(), self.oil.viscosity_pa_s, "Pa s")?;
         for (i, c) in self.conductors.iter().enumerate() {
             let f = |s: &str| format!("conductors[{i}].{s}");
@@ -359,23 +445,43 @@ impl Vehicle {
         }
         for (i, g) in self.groups.iter().enumerate() {
             if g.axles.len() < 2 {
-                return Err(bad(format!("groups[{i}].axles"), g.axles.len(), "at least two axle names"));
+                return Err(bad(
+                    format!("groups[{i}].axles"),
+                    g.axles.len(),
+                    "at least two axle names",
+                ));
             }
             for (k, a) in g.axles.iter().enumerate() {
                 if self.axle_index(a).is_none() || g.axles[..k].contains(a) {
-                    return Err(bad(format!("groups[{i}].axles[{k}]"), a, "the name of an axle in `axles`, once"));
+                    return Err(bad(
+                        format!("groups[{i}].axles[{k}]"),
+                        a,
+                        "the name of an axle in `axles`, once",
+                    ));
                 }
             }
         }
         let r = &self.reference_road;
         if !["A", "B", "C", "D", "E"].contains(&r.class.as_str()) {
-            return Err(bad("reference_road.class", &r.class, "an ISO 8608 class A, B, C, D or E"));
+            return Err(bad(
+                "reference_road.class",
+                &r.class,
+                "an ISO 8608 class A, B, C, D or E",
+            ));
         }
         let [n0, n1] = r.band_cycles_per_m;
         if !(n0.is_finite() && n1.is_finite() && n0 > 0.0 && n1 > n0) {
-            return Err(bad("reference_road.band_cycles_per_m", format!("[{n0}, {n1}]"), "0 < n_min < n_max in cycles/m"));
+            return Err(bad(
+                "reference_road.band_cycles_per_m",
+                format!("[{n0}, {n1}]"),
+                "0 < n_min < n_max in cycles/m",
+            ));
         }
-        positive("reference_road.speed_m_per_s".into(), r.speed_m_per_s, "m/s")?;
+        positive(
+            "reference_road.speed_m_per_s".into(),
+            r.speed_m_per_s,
+            "m/s",
+        )?;
         Ok(())
     }
 }

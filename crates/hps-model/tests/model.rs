@@ -18,9 +18,16 @@ fn equilibrium_balances_forces_and_moments() {
         assert!((m.body_mass - (12_500.0 - 1_450.0)).abs() < 1e-9);
         let ws = m.internals(&m.equilibrium(), &[0.0; 3], &[0.0; 3]).unwrap();
         let sum: f64 = ws.strut_force.iter().sum();
-        let moment: f64 = m.axles.iter().map(|a| a.lever * ws.strut_force[a.unit]).sum();
+        let moment: f64 = m
+            .axles
+            .iter()
+            .map(|a| a.lever * ws.strut_force[a.unit])
+            .sum();
         let weight = m.body_mass * G;
-        assert!((sum - weight).abs() <= 1e-12 * weight, "ΣF = {sum}, M_s g = {weight}");
+        assert!(
+            (sum - weight).abs() <= 1e-12 * weight,
+            "ΣF = {sum}, M_s g = {weight}"
+        );
         assert!(moment.abs() <= 1e-12 * weight * 5.0, "moment {moment}");
         // Tyre loads equal the design axle loads.
         for (a, va) in m.axles.iter().zip(&v.axles) {
@@ -29,11 +36,16 @@ fn equilibrium_balances_forces_and_moments() {
         // Residual |f(x0, 0)| relative to g.
         let mut dx = vec![0.0; m.n_states()];
         let mut w = m.workspace();
-        m.rhs(&m.equilibrium(), &[0.0; 3], &[0.0; 3], &mut w, &mut dx).unwrap();
+        m.rhs(&m.equilibrium(), &[0.0; 3], &[0.0; 3], &mut w, &mut dx)
+            .unwrap();
         let res = dx.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         assert!(res <= 1e-9 * G, "residual {res}");
         // CG from moment balance of the strut loads (closed form).
-        let f: Vec<f64> = v.axles.iter().map(|a| (a.static_load_kg - a.unsprung_mass_kg) * G).collect();
+        let f: Vec<f64> = v
+            .axles
+            .iter()
+            .map(|a| (a.static_load_kg - a.unsprung_mass_kg) * G)
+            .collect();
         let xg = (0.0 * f[0] + 3.8 * f[1] + 5.105 * f[2]) / f.iter().sum::<f64>();
         assert!((m.x_g - xg).abs() < 1e-12);
         // Static pressures: P30 = F0/A + P_atm.
@@ -79,8 +91,16 @@ fn valve_law_constants_match_model_md() {
     assert!((v.k_v - 870.0 / (2.0 * 0.49 * 36e-10)).abs() < 1e-3 * v.k_v);
     // Harmonic and stochastic equivalents (closed forms).
     let q = 1e-3;
-    assert!((v.harmonic_resistance(q) - (v.r_lam + 8.0 / (3.0 * std::f64::consts::PI) * v.k_v * q)).abs() < 1e-6);
-    assert!((v.stochastic_resistance(q) - (v.r_lam + (8.0 / std::f64::consts::PI).sqrt() * v.k_v * q)).abs() < 1e-6);
+    assert!(
+        (v.harmonic_resistance(q) - (v.r_lam + 8.0 / (3.0 * std::f64::consts::PI) * v.k_v * q))
+            .abs()
+            < 1e-6
+    );
+    assert!(
+        (v.stochastic_resistance(q) - (v.r_lam + (8.0 / std::f64::consts::PI).sqrt() * v.k_v * q))
+            .abs()
+            < 1e-6
+    );
 }
 
 #[test]
@@ -88,10 +108,18 @@ fn monotone_root_solves_the_valve_equation_without_dividing_by_sqrt() {
     // Inverse of Δp = R q + k q|q| in closed form, for pressures from 1e-3 Pa to 10 MPa.
     let (r, k) = (1.6e6, 2.5e11);
     for dp in [1e-3, 1.0, 1e3, 1e5, 1e7, -1e7, -2.0] {
-        let q = monotone_root(|q| r * q + k * q * q.abs() - dp, |q| r + 2.0 * k * q.abs(), r, 0.0);
+        let q = monotone_root(
+            |q| r * q + k * q * q.abs() - dp,
+            |q| r + 2.0 * k * q.abs(),
+            r,
+            0.0,
+        );
         let s = dp.signum();
         let exact = s * (-r + (r * r + 4.0 * k * dp.abs()).sqrt()) / (2.0 * k);
-        assert!((q - exact).abs() <= 1e-12 * exact.abs(), "Δp = {dp}: {q} vs {exact}");
+        assert!(
+            (q - exact).abs() <= 1e-12 * exact.abs(),
+            "Δp = {dp}: {q} vs {exact}"
+        );
     }
 }
 
@@ -111,29 +139,75 @@ fn bad_vehicle_files_are_rejected_naming_the_field() {
     let err = Vehicle::from_json_str(&unknown).unwrap_err().to_string();
     assert!(err.contains("unknown field `colour`"), "{err}");
     // NaN is not JSON: rejected by the parser.
-    let nan = PAPER.replacen("\"pitch_inertia_kg_m2\": 31000.0", "\"pitch_inertia_kg_m2\": NaN", 1);
-    assert!(matches!(Vehicle::from_json_str(&nan), Err(VehicleError::Json(_))));
+    let nan = PAPER.replacen(
+        "\"pitch_inertia_kg_m2\": 31000.0",
+        "\"pitch_inertia_kg_m2\": NaN",
+        1,
+    );
+    assert!(matches!(
+        Vehicle::from_json_str(&nan),
+        Err(VehicleError::Json(_))
+    ));
     // Zero or negative mass, area, volume.
-    expect_value_error(&PAPER.replacen("\"unsprung_mass_kg\": 350.0", "\"unsprung_mass_kg\": 0.0", 1), "axles[0].unsprung_mass_kg");
-    expect_value_error(&PAPER.replacen("\"piston_area_m2\": 0.012271846", "\"piston_area_m2\": -0.01", 1), "units[0].piston_area_m2");
-    expect_value_error(&PAPER.replacen("\"gas_volume_m3\": 0.001416074", "\"gas_volume_m3\": 0", 1), "units[0].gas_volume_m3");
-    expect_value_error(&PAPER.replacen("\"from\": \"M\"", "\"from\": \"Q\"", 1), "conductors[0].from");
+    expect_value_error(
+        &PAPER.replacen(
+            "\"unsprung_mass_kg\": 350.0",
+            "\"unsprung_mass_kg\": 0.0",
+            1,
+        ),
+        "axles[0].unsprung_mass_kg",
+    );
+    expect_value_error(
+        &PAPER.replacen(
+            "\"piston_area_m2\": 0.012271846",
+            "\"piston_area_m2\": -0.01",
+            1,
+        ),
+        "units[0].piston_area_m2",
+    );
+    expect_value_error(
+        &PAPER.replacen("\"gas_volume_m3\": 0.001416074", "\"gas_volume_m3\": 0", 1),
+        "units[0].gas_volume_m3",
+    );
+    expect_value_error(
+        &PAPER.replacen("\"from\": \"M\"", "\"from\": \"Q\"", 1),
+        "conductors[0].from",
+    );
     // A NaN through the API.
     let err = paper().with_conductor_diameter(f64::NAN).unwrap_err();
-    assert!(err.to_string().contains("conductors[0].diameter_m = NaN"), "{err}");
-    let msg = Vehicle::from_json_str(&PAPER.replacen("\"unsprung_mass_kg\": 350.0", "\"unsprung_mass_kg\": -1", 1))
-        .unwrap_err()
-        .to_string();
-    assert!(msg.contains("axles[0].unsprung_mass_kg = -1") && msg.contains("kg"), "{msg}");
+    assert!(
+        err.to_string().contains("conductors[0].diameter_m = NaN"),
+        "{err}"
+    );
+    let msg = Vehicle::from_json_str(&PAPER.replacen(
+        "\"unsprung_mass_kg\": 350.0",
+        "\"unsprung_mass_kg\": -1",
+        1,
+    ))
+    .unwrap_err()
+    .to_string();
+    assert!(
+        msg.contains("axles[0].unsprung_mass_kg = -1") && msg.contains("kg"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn connected_units_with_unequal_static_pressure_are_rejected() {
-    let text = PAPER.replacen("\"static_load_kg\": 4500.0", "\"static_load_kg\": 4700.0", 1);
+    let text = PAPER.replacen(
+        "\"static_load_kg\": 4500.0",
+        "\"static_load_kg\": 4700.0",
+        1,
+    );
     let v = Vehicle::from_json_str(&text).unwrap();
     match Model::new(&v) {
-        Err(VehicleError::UnequalPressure { a, b, conductor, .. }) => {
-            assert_eq!((a.as_str(), b.as_str(), conductor.as_str()), ("M", "R", "MR"));
+        Err(VehicleError::UnequalPressure {
+            a, b, conductor, ..
+        }) => {
+            assert_eq!(
+                (a.as_str(), b.as_str(), conductor.as_str()),
+                ("M", "R", "MR")
+            );
         }
         other => panic!("expected unequal pressure, got {other:?}"),
     }
