@@ -397,3 +397,32 @@ fn strut_force_output_equals_tyre_force_minus_unsprung_inertia() {
         );
     }
 }
+
+#[test]
+fn small_kerb_statics_equal_the_linear_dc_gain() {
+    // Second method: the nonlinear off-design statics (hps-model) for a 0.1 mm
+    // kerb under each axle equal DC gain × kerb of the linear model.
+    use faer::linalg::solvers::Solve;
+    use hps_model::{solve_statics, StaticCase};
+    let model = Model::new(&paper().unconnected()).unwrap();
+    let ss = linearise(
+        &model,
+        &ValveLinearisation::Tangent,
+        OutputSet::tyre_forces_only(),
+    )
+    .unwrap()
+    .state_space;
+    let dc = ss.d() - ss.c() * ss.a().partial_piv_lu().solve(ss.b());
+    let h = 1e-4;
+    for j in 0..3 {
+        let s = solve_statics(&model, &StaticCase::kerb(&model, j, h)).unwrap();
+        for i in 0..3 {
+            let df = s.tyre_force[i] - model.axles[i].f_t0;
+            assert!(
+                (df - dc[(i, j)] * h).abs() < 1e-3 * (dc[(j, j)] * h).abs(),
+                "kerb {j}, axle {i}: {df} vs {}",
+                dc[(i, j)] * h
+            );
+        }
+    }
+}

@@ -6,12 +6,14 @@
 //! file or terminal IO: the CLI reads the file and hands the text over.
 
 pub mod model;
+pub mod statics;
 pub mod valve;
 pub mod vehicle;
 
 pub use model::{
     AxleParams, ConductorParams, Internals, Model, ModelError, StateLayout, UnitParams,
 };
+pub use statics::{solve_statics, StaticCase, StaticError, StaticSolution};
 pub use valve::ValveLaw;
 pub use vehicle::{Vehicle, VehicleError};
 

@@ -220,3 +220,83 @@ fn vehicle_round_trips_through_json() {
     let v = paper();
     assert_eq!(Vehicle::from_json_str(&v.to_json_string()).unwrap(), v);
 }
+
+mod statics {
+    use super::*;
+    use hps_model::{solve_statics, StaticCase};
+
+    #[test]
+    fn design_case_is_the_design_equilibrium() {
+        let m = Model::new(&paper()).unwrap();
+        let s = solve_statics(&m, &StaticCase::design(&m)).unwrap();
+        assert_eq!(s.iterations, 0);
+        assert!(s.coordinates.iter().all(|q| q.abs() < 1e-12));
+    }
+
+    #[test]
+    fn a_payload_adds_its_weight_and_connected_units_keep_sharing_equally() {
+        // Closed form: ΣF_t rises by exactly ΔM g; with the conductor the
+        // tandem units keep equal pressure, so their tyre forces differ only
+        // by the unsprung weights (equal here): LSC = 1.
+        let m = Model::new(&paper()).unwrap();
+        let case = StaticCase {
+            road_heights_m: vec![0.0; 3],
+            extra_mass_kg: 800.0,
+            extra_mass_position_m: 4.5,
+        };
+        let s = solve_statics(&m, &case).unwrap();
+        let total: f64 = s.tyre_force.iter().sum();
+        let design: f64 = m.axles.iter().map(|a| a.f_t0).sum();
+        assert!(
+            (total - design - 800.0 * G).abs() < 1e-6 * design,
+            "{total} vs {design}"
+        );
+        let lsc = s.lsc(&[1, 2]);
+        assert!((lsc[0] - 1.0).abs() < 1e-9, "LSC {lsc:?}");
+    }
+
+    #[test]
+    fn a_kerb_is_equalised_by_the_conductor_but_not_without_it() {
+        let con = Model::new(&paper()).unwrap();
+        let unc = Model::new(&paper().unconnected()).unwrap();
+        let kerb = 0.05;
+        let sc = solve_statics(&con, &StaticCase::kerb(&con, 1, kerb)).unwrap();
+        let su = solve_statics(&unc, &StaticCase::kerb(&unc, 1, kerb)).unwrap();
+        let (lc, lu) = (sc.lsc(&[1, 2]), su.lsc(&[1, 2]));
+        assert!((lc[0] - 1.0).abs() < 1e-9, "connected LSC {lc:?}");
+        assert!(
+            lu[0] > 1.05,
+            "unconnected LSC {lu:?}: the kerb axle should carry more"
+        );
+        // Limit case: for small kerbs the nonlinear statics become linear
+        // (10x the kerb, 10x the force change, to the gas law's curvature);
+        // hps-linear checks the same steps against the linear DC gain.
+        let small = solve_statics(&unc, &StaticCase::kerb(&unc, 1, 1e-3)).unwrap();
+        let tiny = solve_statics(&unc, &StaticCase::kerb(&unc, 1, 1e-4)).unwrap();
+        for i in 0..3 {
+            let d_small = small.tyre_force[i] - unc.axles[i].f_t0;
+            let d_tiny = tiny.tyre_force[i] - unc.axles[i].f_t0;
+            assert!(
+                (d_small - 10.0 * d_tiny).abs() < 2e-3 * d_small.abs().max(1.0),
+                "axle {i}: {d_small} vs {}",
+                10.0 * d_tiny
+            );
+        }
+    }
+
+    #[test]
+    fn bad_static_cases_are_rejected() {
+        let m = Model::new(&paper()).unwrap();
+        let mut c = StaticCase::design(&m);
+        c.extra_mass_kg = f64::NAN;
+        assert!(solve_statics(&m, &c)
+            .unwrap_err()
+            .to_string()
+            .contains("extra_mass_kg = NaN"));
+        let c = StaticCase {
+            road_heights_m: vec![0.0; 2],
+            ..StaticCase::design(&m)
+        };
+        assert!(solve_statics(&m, &c).is_err());
+    }
+}
