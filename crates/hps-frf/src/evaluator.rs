@@ -1,0 +1,548 @@
+//! The reusable frequency-response evaluator: picks the cheapest method that
+//! is accurate for the model (modal, then Hessenberg, then dense LU), verifies
+//! it against a dense complex LU solve, and evaluates
+//! `G(jω) = C (jωI − A)⁻¹ B + D + jωE` at any frequency.
+
+use std::fmt;
+
+use faer::{c64, Mat};
+use hps_lti::{Signal, StateSpace};
+
+use crate::dense::DenseKernel;
+use crate::error::FrfError;
+use crate::grid::FrequencyGrid;
+use crate::hessenberg::{HessenbergKernel, HessenbergScratch};
+use crate::modal::{ModalFailure, ModalKernel, ModalScratch};
+use crate::poles::light_modes;
+
+/// Below this fraction of the natural scale `‖C‖‖X‖ + ‖D + jωE‖`, a response
+/// is compared absolutely rather than relatively (it is a near-cancellation,
+/// e.g. a transmission zero, where no method has relative accuracy).
+const CANCELLATION_FLOOR: f64 = 1e-6;
+
+/// How a frequency response was computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum FrfMethod {
+    /// Eigendecomposition `A = V Λ V⁻¹`; O(n·p·m) per frequency.
+    Modal,
+    /// Hessenberg reduction `A = Q H Qᵀ` (Laub, SLICOT `tb05ad`); O(n²·m) per frequency.
+    Hessenberg,
+    /// Dense complex LU of `jωI − A`; O(n³) per frequency.
+    Dense,
+}
+
+impl FrfMethod {
+    /// Short lower-case name for reports: `modal`, `hessenberg`, `dense`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FrfMethod::Modal => "modal",
+            FrfMethod::Hessenberg => "hessenberg",
+            FrfMethod::Dense => "dense",
+        }
+    }
+
+    /// The next, slower but more robust method.
+    fn fallback(self) -> Option<FrfMethod> {
+        match self {
+            FrfMethod::Modal => Some(FrfMethod::Hessenberg),
+            FrfMethod::Hessenberg => Some(FrfMethod::Dense),
+            FrfMethod::Dense => None,
+        }
+    }
+}
+
+impl fmt::Display for FrfMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Why a method was tried and not used.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Rejection {
+    /// faer's eigenvalue iteration did not converge.
+    EigenFailed,
+    /// The eigenvector matrix is too ill conditioned (1-norm condition
+    /// estimate, columns scaled to unit length; infinite if singular).
+    IllConditioned { condition: f64 },
+    /// The method disagreed with the dense LU solve at a check frequency.
+    Disagrees { omega: f64, rel_error: f64 },
+}
+
+/// What was checked before a method was accepted.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verification {
+    /// The method used.
+    pub method: FrfMethod,
+    /// Frequencies at which the method was compared with a dense complex LU
+    /// solve, rad/s (empty for [`FrfMethod::Dense`], which is the reference).
+    pub checked_omega: Vec<f64>,
+    /// Largest relative discrepancy found there (Frobenius norm per frequency,
+    /// relative to `‖G‖`, or to 1e-6 `(‖C‖‖X‖ + ‖D + jωE‖)` where `G` is
+    /// smaller than that), -. A check passes if this is below the tolerance,
+    /// or below `κ ε` where the reference itself is no more accurate.
+    pub max_rel_error: f64,
+    /// Largest 1-norm condition estimate `κ` of `jωI − A` at the check
+    /// frequencies (0 if nothing was checked), -.
+    pub reference_condition: f64,
+    /// 1-norm condition estimate of the eigenvector matrix (unit columns),
+    /// if the eigendecomposition was computed, -.
+    pub eigenvector_condition: Option<f64>,
+    /// The methods tried before, each with the reason it was not used.
+    pub rejected: Vec<(FrfMethod, Rejection)>,
+}
+
+/// Settings of the method choice. Defaults: start with the modal method,
+/// accept eigenvector condition estimates up to 1e6, require agreement with
+/// the dense solve to 1e-10 relative, check at up to 4 lightly damped poles.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrfOptions {
+    /// The first method tried; the fallbacks follow (modal → Hessenberg →
+    /// dense). Default [`FrfMethod::Modal`].
+    pub first_method: FrfMethod,
+    /// Largest accepted 1-norm condition estimate of the eigenvector matrix
+    /// for the modal method, -. Default 1e6 (the modal error grows like this
+    /// times the rounding unit).
+    pub modal_condition_limit: f64,
+    /// Largest accepted relative discrepancy from the dense solve at the
+    /// check frequencies, -. Default 1e-10.
+    pub tolerance: f64,
+    /// How many of the least damped poles get a check at their damped
+    /// frequency (each check is one O(n³) dense solve). Default 4.
+    pub pole_checks: usize,
+}
+
+impl Default for FrfOptions {
+    fn default() -> Self {
+        FrfOptions {
+            first_method: FrfMethod::Modal,
+            modal_condition_limit: 1e6,
+            tolerance: 1e-10,
+            pole_checks: 4,
+        }
+    }
+}
+
+impl FrfOptions {
+    fn validate(&self) -> Result<(), FrfError> {
+        for (name, value) in [
+            ("modal_condition_limit", self.modal_condition_limit),
+            ("tolerance", self.tolerance),
+        ] {
+            if value.is_nan() || value <= 0.0 {
+                return Err(FrfError::Option { name, value });
+            }
+        }
+        Ok(())
+    }
+}
+
+#[derive(Clone, Debug)]
+enum Kernel {
+    Modal(ModalKernel),
+    Hessenberg(HessenbergKernel),
+    Dense(DenseKernel),
+}
+
+/// Reusable working storage for [`FrfEvaluator::eval_with`], so that repeated
+/// evaluations do not allocate.
+#[derive(Clone, Debug, Default)]
+pub struct FrfScratch {
+    /// The last response, p × m row-major.
+    pub(crate) g: Vec<c64>,
+    modal: ModalScratch,
+    hessenberg: HessenbergScratch,
+}
+
+/// A model prepared for cheap repeated evaluation of
+/// `G(jω) = C (jωI − A)⁻¹ B + D + jωE` at arbitrary ω (rad/s).
+///
+/// Built once per model (one O(n³) reduction plus a few O(n³) dense checks),
+/// then each evaluation costs O(n·p·m) (modal) or O(n²·m) (Hessenberg).
+/// It is `Sync`: share it between threads, one [`FrfScratch`] per thread.
+#[derive(Clone, Debug)]
+pub struct FrfEvaluator {
+    kernel: Kernel,
+    n_outputs: usize,
+    n_inputs: usize,
+    /// `D`, p × m row-major, in the unit of the response.
+    d: Vec<f64>,
+    /// `E`, p × m row-major, response unit times s.
+    e: Vec<f64>,
+    outputs: Vec<Signal>,
+    inputs: Vec<Signal>,
+    poles: Vec<c64>,
+    verification: Verification,
+}
+
+impl FrfEvaluator {
+    /// Prepares `model` with the default [`FrfOptions`], checking the chosen
+    /// method at the damped frequencies of its least damped poles and at the
+    /// smallest and largest pole magnitudes.
+    pub fn new(model: &StateSpace) -> Result<Self, FrfError> {
+        Self::with_options(model, &FrfOptions::default())
+    }
+
+    /// Like [`FrfEvaluator::new`] with explicit options.
+    pub fn with_options(model: &StateSpace, options: &FrfOptions) -> Result<Self, FrfError> {
+        Self::build(model, options, None)
+    }
+
+    /// Prepares `model` for a sweep over `grid`: the checks are at the grid's
+    /// ends and middle and at the grid points nearest to the least damped poles.
+    pub fn for_grid(
+        model: &StateSpace,
+        grid: &FrequencyGrid,
+        options: &FrfOptions,
+    ) -> Result<Self, FrfError> {
+        Self::build(model, options, Some(grid))
+    }
+
+    fn build(
+        model: &StateSpace,
+        options: &FrfOptions,
+        grid: Option<&FrequencyGrid>,
+    ) -> Result<Self, FrfError> {
+        options.validate()?;
+        let (p, m) = (model.n_outputs(), model.n_inputs());
+        let row_major = |x: &Mat<f64>| {
+            (0..p)
+                .flat_map(|i| (0..m).map(move |j| x[(i, j)]))
+                .collect::<Vec<f64>>()
+        };
+        let n = model.n_states();
+        let mut rejected = Vec::new();
+        let mut condition = None;
+
+        // The eigendecomposition is needed for the modal method, and the
+        // eigenvalues for choosing the check frequencies in any case.
+        let mut eig = None;
+        let poles: Vec<c64> = if n == 0 {
+            Vec::new()
+        } else if options.first_method == FrfMethod::Modal {
+            match model.a().eigen() {
+                Ok(e) => {
+                    let poles = (0..n).map(|k| e.S()[k]).collect();
+                    eig = Some(e);
+                    poles
+                }
+                Err(_) => {
+                    rejected.push((FrfMethod::Modal, Rejection::EigenFailed));
+                    model.a().eigenvalues().unwrap_or_default()
+                }
+            }
+        } else {
+            model.a().eigenvalues().unwrap_or_default()
+        };
+        let checks = check_frequencies(&poles, grid, options.pole_checks);
+        let dense = DenseKernel::new(model);
+        let mut ev = FrfEvaluator {
+            kernel: Kernel::Dense(dense.clone()),
+            n_outputs: p,
+            n_inputs: m,
+            d: row_major(model.d()),
+            e: row_major(model.e()),
+            outputs: model.outputs().to_vec(),
+            inputs: model.inputs().to_vec(),
+            poles,
+            verification: Verification {
+                method: FrfMethod::Dense,
+                checked_omega: Vec::new(),
+                max_rel_error: 0.0,
+                reference_condition: 0.0,
+                eigenvector_condition: None,
+                rejected: Vec::new(),
+            },
+        };
+        // Dense references at the check frequencies, computed once for all
+        // candidates (none if the dense method itself comes first). A
+        // singular reference (a pole on the axis) is skipped.
+        let first = if n == 0 {
+            FrfMethod::Dense
+        } else {
+            options.first_method
+        };
+        let checks = if first == FrfMethod::Dense {
+            Vec::new()
+        } else {
+            checks
+        };
+        let references: Vec<Reference> = checks
+            .iter()
+            .filter_map(|&omega| {
+                let (x, condition) = dense.solve_with_condition(omega)?;
+                let mut g = vec![c64::new(0.0, 0.0); p * m];
+                dense.output(&x, &mut g);
+                let scale = dense.c_norm() * x.norm_l2() + ev.feedthrough_norm(omega);
+                ev.add_feedthrough(omega, &mut g);
+                // The reference is itself only good to about κ ε relative to
+                // the uncancelled size ‖C‖‖X‖: where G is much smaller than
+                // that (a connected tandem at low frequency, whose DC gain is
+                // exactly zero) its relative accuracy is κ ε · scale / |G|,
+                // and a smaller discrepancy cannot be blamed on the candidate.
+                let size = g.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+                let amplification =
+                    scale / size.max(CANCELLATION_FLOOR * scale).max(f64::MIN_POSITIVE);
+                let allowed = options
+                    .tolerance
+                    .max(condition * f64::EPSILON * amplification.max(1.0));
+                Some(Reference {
+                    omega,
+                    g,
+                    scale,
+                    condition,
+                    allowed,
+                })
+            })
+            .collect();
+        let reference_condition = references.iter().map(|r| r.condition).fold(0.0, f64::max);
+
+        // With no dynamics G = D + jωE exactly, and the dense kernel is trivial.
+        let mut method = Some(first);
+        let mut scratch = FrfScratch::default();
+        while let Some(candidate) = method {
+            let kernel = match candidate {
+                FrfMethod::Modal => match eig.as_ref() {
+                    None => {
+                        method = candidate.fallback();
+                        continue;
+                    }
+                    Some(e) => match ModalKernel::new(model, e, options.modal_condition_limit) {
+                        Ok((k, c)) => {
+                            condition = Some(c);
+                            Kernel::Modal(k)
+                        }
+                        Err(ModalFailure::IllConditioned(c)) => {
+                            condition = Some(c);
+                            rejected.push((candidate, Rejection::IllConditioned { condition: c }));
+                            method = candidate.fallback();
+                            continue;
+                        }
+                    },
+                },
+                FrfMethod::Hessenberg => {
+                    Kernel::Hessenberg(HessenbergKernel::new(model.a(), model.b(), model.c()))
+                }
+                FrfMethod::Dense => Kernel::Dense(dense.clone()),
+            };
+            ev.kernel = kernel;
+            if candidate == FrfMethod::Dense {
+                ev.verification = Verification {
+                    method: candidate,
+                    checked_omega: Vec::new(),
+                    max_rel_error: 0.0,
+                    reference_condition: 0.0,
+                    eigenvector_condition: condition,
+                    rejected,
+                };
+                return Ok(ev);
+            }
+            let mut max_rel_error = 0.0_f64;
+            let mut failed = None;
+            for r in &references {
+                let rel = match ev.eval_into(r.omega, &mut scratch) {
+                    Ok(()) => relative_error(&scratch.g, &r.g, r.scale),
+                    Err(_) => f64::INFINITY,
+                };
+                max_rel_error = max_rel_error.max(rel);
+                if rel.is_nan() || rel > r.allowed {
+                    failed = Some(Rejection::Disagrees {
+                        omega: r.omega,
+                        rel_error: rel,
+                    });
+                    break;
+                }
+            }
+            let Some(reason) = failed else {
+                ev.verification = Verification {
+                    method: candidate,
+                    checked_omega: references.iter().map(|r| r.omega).collect(),
+                    max_rel_error,
+                    reference_condition,
+                    eigenvector_condition: condition,
+                    rejected,
+                };
+                return Ok(ev);
+            };
+            rejected.push((candidate, reason));
+            method = candidate.fallback();
+        }
+        unreachable!("the dense method is always accepted")
+    }
+
+    /// The method in use.
+    pub fn method(&self) -> FrfMethod {
+        self.verification.method
+    }
+
+    /// How the method was chosen and checked.
+    pub fn verification(&self) -> &Verification {
+        &self.verification
+    }
+
+    /// The eigenvalues of `A`, rad/s (empty if faer's iteration failed).
+    pub fn poles(&self) -> &[c64] {
+        &self.poles
+    }
+
+    /// The output signals (rows of `G`).
+    pub fn outputs(&self) -> &[Signal] {
+        &self.outputs
+    }
+
+    /// The input signals (columns of `G`).
+    pub fn inputs(&self) -> &[Signal] {
+        &self.inputs
+    }
+
+    /// Working storage for [`FrfEvaluator::eval_with`].
+    pub fn scratch(&self) -> FrfScratch {
+        FrfScratch::default()
+    }
+
+    /// `G(jω)` at `omega` (rad/s, any finite value) into `out`, which must be
+    /// p × m (outputs × inputs). Allocates working storage for the Hessenberg
+    /// and dense methods; use [`FrfEvaluator::eval_with`] in loops.
+    pub fn eval(&self, omega: f64, out: &mut Mat<c64>) -> Result<(), FrfError> {
+        self.eval_with(omega, out, &mut FrfScratch::default())
+    }
+
+    /// [`FrfEvaluator::eval`] with reusable working storage.
+    pub fn eval_with(
+        &self,
+        omega: f64,
+        out: &mut Mat<c64>,
+        scratch: &mut FrfScratch,
+    ) -> Result<(), FrfError> {
+        let (p, m) = (self.n_outputs, self.n_inputs);
+        if out.nrows() != p || out.ncols() != m {
+            return Err(FrfError::OutputShape {
+                rows: out.nrows(),
+                cols: out.ncols(),
+                expected_rows: p,
+                expected_cols: m,
+            });
+        }
+        self.eval_into(omega, scratch)?;
+        for i in 0..p {
+            for j in 0..m {
+                out[(i, j)] = scratch.g[i * m + j];
+            }
+        }
+        Ok(())
+    }
+
+    /// Evaluates into `scratch.g` (p × m, row-major).
+    pub(crate) fn eval_into(&self, omega: f64, scratch: &mut FrfScratch) -> Result<(), FrfError> {
+        if !omega.is_finite() {
+            return Err(FrfError::NonFiniteOmega { omega });
+        }
+        let pm = self.n_outputs * self.n_inputs;
+        let g = &mut scratch.g;
+        g.clear();
+        g.resize(pm, c64::new(0.0, 0.0));
+        let ok = match &self.kernel {
+            Kernel::Modal(k) => k.eval_add(omega, g, &mut scratch.modal),
+            Kernel::Hessenberg(k) => k.eval(omega, g, &mut scratch.hessenberg),
+            Kernel::Dense(k) => k.eval(omega, g),
+        };
+        if !ok {
+            return Err(FrfError::SingularAt { omega });
+        }
+        self.add_feedthrough(omega, g);
+        Ok(())
+    }
+
+    fn add_feedthrough(&self, omega: f64, g: &mut [c64]) {
+        for ((z, &d), &e) in g.iter_mut().zip(&self.d).zip(&self.e) {
+            *z += c64::new(d, omega * e);
+        }
+    }
+
+    fn feedthrough_norm(&self, omega: f64) -> f64 {
+        self.d
+            .iter()
+            .zip(&self.e)
+            .map(|(&d, &e)| d * d + (omega * e) * (omega * e))
+            .sum::<f64>()
+            .sqrt()
+    }
+}
+
+/// A dense solution at one check frequency.
+struct Reference {
+    /// rad/s
+    omega: f64,
+    /// `G`, p × m row-major.
+    g: Vec<c64>,
+    /// `‖C‖‖X‖ + ‖D + jωE‖`, the size of `G` without cancellation.
+    scale: f64,
+    /// Condition estimate of `jωI − A`.
+    condition: f64,
+    /// Largest accepted relative discrepancy here.
+    allowed: f64,
+}
+
+/// `‖got − want‖_F / max(‖want‖_F, floor · scale)`.
+fn relative_error(got: &[c64], want: &[c64], scale: f64) -> f64 {
+    let diff = got
+        .iter()
+        .zip(want)
+        .map(|(a, b)| (a - b).norm_sqr())
+        .sum::<f64>()
+        .sqrt();
+    let size = want.iter().map(|b| b.norm_sqr()).sum::<f64>().sqrt();
+    let denom = size.max(CANCELLATION_FLOOR * scale);
+    if denom > 0.0 {
+        diff / denom
+    } else if diff == 0.0 {
+        0.0
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The frequencies (rad/s) at which a method is checked: with a grid, its two
+/// ends, its middle and the grid points nearest to the damped frequencies of
+/// the `pole_checks` least damped poles in range; without one, those damped
+/// frequencies and the smallest and largest nonzero pole magnitudes.
+fn check_frequencies(poles: &[c64], grid: Option<&FrequencyGrid>, pole_checks: usize) -> Vec<f64> {
+    let modes = light_modes(poles);
+    let mut omegas = match grid {
+        Some(g) => {
+            let w = g.omega();
+            let mut idx = vec![0, w.len() / 2, w.len() - 1];
+            idx.extend(
+                modes
+                    .iter()
+                    .filter(|md| md.omega_d >= g.omega_min() && md.omega_d <= g.omega_max())
+                    .take(pole_checks)
+                    .map(|md| g.nearest_index(md.omega_d)),
+            );
+            idx.into_iter().map(|k| w[k]).collect::<Vec<f64>>()
+        }
+        None => {
+            let mut w: Vec<f64> = modes
+                .iter()
+                .take(pole_checks)
+                .map(|md| md.omega_d)
+                .collect();
+            let mags = poles
+                .iter()
+                .map(|p| p.norm())
+                .filter(|&r| r > 0.0 && r.is_finite());
+            let (lo, hi) = mags.fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| {
+                (lo.min(r), hi.max(r))
+            });
+            if hi > 0.0 {
+                w.extend([lo, hi]);
+            } else {
+                w.push(1.0);
+            }
+            w
+        }
+    };
+    omegas.sort_by(f64::total_cmp);
+    omegas.dedup();
+    omegas
+}

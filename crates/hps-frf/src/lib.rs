@@ -1,0 +1,139 @@
+//! Frequency response of a linear state-space model (`hps_lti::StateSpace`):
+//!
+//! ```text
+//!   G(jω) = C (jωI − A)⁻¹ B + D + jω E        (ω in rad/s)
+//! ```
+//!
+//! computed the way python-control and SLICOT `tb05ad` do, never through
+//! transfer-function polynomials: `A` is reduced once and each frequency is
+//! then cheap.
+//!
+//! - [`FrfMethod::Modal`]: `A = V Λ V⁻¹` (faer), O(n·p·m) per frequency, used
+//!   when the eigenvector matrix is well conditioned;
+//! - [`FrfMethod::Hessenberg`]: `A = Q H Qᵀ`, an O(n²) Hessenberg solve per
+//!   frequency (Laub 1981), for nearly defective `A`;
+//! - [`FrfMethod::Dense`]: a dense complex LU per frequency, the reference.
+//!
+//! The chosen method is verified against the dense solve at a handful of
+//! frequencies (grid ends and middle, and the grid points nearest to the four
+//! least damped poles) and the next method is taken if it disagrees by more
+//! than 1e-10 relative, or by more than `κ(jωI − A) ε` where the dense
+//! reference itself cannot certify 1e-10; the result records the method used
+//! and what was checked ([`FrequencyResponse::method`],
+//! [`FrequencyResponse::verification`]).
+//!
+//! Everything is SI and rad/s inside; Hz appears only in `_hz` names. The
+//! crate does no IO.
+
+mod condest;
+mod dense;
+mod error;
+mod evaluator;
+mod grid;
+mod hessenberg;
+mod modal;
+mod poles;
+mod response;
+
+use faer::{c64, Mat};
+use hps_lti::StateSpace;
+use rayon::prelude::*;
+
+pub use error::{FrfError, GridError};
+pub use evaluator::{FrfEvaluator, FrfMethod, FrfOptions, FrfScratch, Rejection, Verification};
+pub use grid::FrequencyGrid;
+pub use response::{unwrap_phase_deg, FrequencyResponse};
+
+use condest::{inverse_norm1_estimate, norm1_real};
+use dense::DenseKernel;
+
+/// `G(jω)` of `model` on `grid` with the default [`FrfOptions`].
+pub fn sweep(model: &StateSpace, grid: &FrequencyGrid) -> Result<FrequencyResponse, FrfError> {
+    sweep_with(model, grid, &FrfOptions::default())
+}
+
+/// `G(jω)` of `model` on `grid`; the method is chosen and verified for this
+/// grid (see [`FrfEvaluator::for_grid`]). Runs on the calling thread.
+pub fn sweep_with(
+    model: &StateSpace,
+    grid: &FrequencyGrid,
+    options: &FrfOptions,
+) -> Result<FrequencyResponse, FrfError> {
+    FrfEvaluator::for_grid(model, grid, options)?.sweep(grid)
+}
+
+/// `G(jω)` of each model on the same grid, the models in parallel (rayon).
+/// An error names the index of the model that failed.
+pub fn sweep_many(
+    models: &[&StateSpace],
+    grid: &FrequencyGrid,
+) -> Result<Vec<FrequencyResponse>, FrfError> {
+    models
+        .par_iter()
+        .enumerate()
+        .map(|(index, model)| {
+            sweep(model, grid).map_err(|e| FrfError::InModel {
+                index,
+                source: Box::new(e),
+            })
+        })
+        .collect()
+}
+
+/// `G(jω)` at one frequency `omega` (rad/s, any finite value), p × m, by a
+/// dense complex LU of `jωI − A` (O(n³)). For many frequencies build an
+/// [`FrfEvaluator`] once instead.
+pub fn evaluate_at(model: &StateSpace, omega: f64) -> Result<Mat<c64>, FrfError> {
+    if !omega.is_finite() {
+        return Err(FrfError::NonFiniteOmega { omega });
+    }
+    let (p, m) = (model.n_outputs(), model.n_inputs());
+    let mut g = vec![c64::new(0.0, 0.0); p * m];
+    if !DenseKernel::new(model).eval(omega, &mut g) {
+        return Err(FrfError::SingularAt { omega });
+    }
+    Ok(Mat::from_fn(p, m, |i, j| {
+        g[i * m + j] + c64::new(model.d()[(i, j)], omega * model.e()[(i, j)])
+    }))
+}
+
+/// The static gain `−C A⁻¹ B + D` (`G` at ω = 0), p × m. An error if `A` is
+/// singular to working precision (reciprocal 1-norm condition estimate below
+/// the rounding unit), e.g. for a free rigid-body mode.
+pub fn dc_gain(model: &StateSpace) -> Result<Mat<f64>, FrfError> {
+    let n = model.n_states();
+    if n > 0 {
+        let lu = DenseKernel::new(model).factor(0.0);
+        let rcond = 1.0 / (norm1_real(model.a()) * inverse_norm1_estimate(&lu, n));
+        if rcond.is_nan() || rcond < f64::EPSILON {
+            return Err(FrfError::SingularA {
+                rcond: if rcond.is_nan() { 0.0 } else { rcond },
+            });
+        }
+    }
+    let g = evaluate_at(model, 0.0).map_err(|_| FrfError::SingularA { rcond: 0.0 })?;
+    Ok(Mat::from_fn(g.nrows(), g.ncols(), |i, j| g[(i, j)].re))
+}
+
+impl FrfEvaluator {
+    /// `G(jω)` on `grid` with this evaluator's method (chosen and checked
+    /// when it was built). Runs on the calling thread.
+    pub fn sweep(&self, grid: &FrequencyGrid) -> Result<FrequencyResponse, FrfError> {
+        let (p, m, nf) = (self.outputs().len(), self.inputs().len(), grid.len());
+        let mut data = vec![c64::new(0.0, 0.0); p * m * nf];
+        let mut scratch = self.scratch();
+        for (k, &omega) in grid.omega().iter().enumerate() {
+            self.eval_into(omega, &mut scratch)?;
+            for (q, &g) in scratch.g.iter().enumerate() {
+                data[q * nf + k] = g;
+            }
+        }
+        Ok(FrequencyResponse::new(
+            grid.clone(),
+            self.outputs().to_vec(),
+            self.inputs().to_vec(),
+            data,
+            self.verification().clone(),
+        ))
+    }
+}

@@ -1,0 +1,521 @@
+//! One simulation run: settings, the ODE wrapper, the sampling observer and
+//! the summary of events.
+
+use hps_model::{Internals, Model, ModelError, P_ATM};
+use hps_ode::{
+    integrate, AcceptedStep, Control, IntegrationError, Observer, Settings, Status, Tolerance,
+};
+use hps_road::{AxleInputs, RoadInput, RoadProfile, Speed, SpeedBump};
+
+/// Laminar-to-turbulent Reynolds number above which the Hagen–Poiseuille
+/// conductor law no longer holds (MODEL.md §3.5).
+pub const REYNOLDS_LIMIT: f64 = 2300.0;
+
+/// Settings of a run. Defaults in brackets.
+#[derive(Clone, Debug)]
+pub struct SimSettings {
+    /// Relative tolerance of the integrator [1e-7].
+    pub rtol: f64,
+    /// Absolute tolerance scale [1e-9]: m for positions, rad, m/s …; the
+    /// conductor volume and flow states use it times the piston area.
+    pub atol: f64,
+    /// Largest step, s [5e-3]: well below the wheel-hop period.
+    pub max_step: f64,
+    /// Output sampling rate, Hz [200].
+    pub sample_rate_hz: f64,
+    /// Absolute P1 below which a run warns of cavitation, Pa [20 kPa].
+    pub cavitation_margin_pa: f64,
+    /// Fraction of V30 left at which a run stops as bottomed out [0.01].
+    pub gas_margin: f64,
+}
+
+impl Default for SimSettings {
+    fn default() -> Self {
+        SimSettings {
+            rtol: 1e-7,
+            atol: 1e-9,
+            max_step: 5e-3,
+            sample_rate_hz: 200.0,
+            cavitation_margin_pa: 20e3,
+            gas_margin: 0.01,
+        }
+    }
+}
+
+/// A failure that prevents a run (bad settings or input), not a physical outcome.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    #[error("{field} = {value}: expected {expected}")]
+    Setting {
+        field: &'static str,
+        value: f64,
+        expected: &'static str,
+    },
+    #[error("road input: {0}")]
+    Road(#[from] hps_road::RoadError),
+    #[error("integrator: {0}")]
+    Integrator(String),
+}
+
+/// Why a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunStatus {
+    /// Reached the end time.
+    Finished,
+    /// A gas volume ran out (less than `gas_margin` of V30 left) at `time`, s.
+    GasBottomedOut { unit: String, time: f64 },
+    /// The integrator could not continue at `time`, s.
+    IntegratorFailed { time: f64, reason: String },
+}
+
+/// Something a run noticed, with the time it happened (to step resolution).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Event {
+    LiftOff {
+        axle: String,
+        time: f64,
+    },
+    TouchDown {
+        axle: String,
+        time: f64,
+    },
+    StrokeLimit {
+        unit: String,
+        time: f64,
+        stroke_m: f64,
+    },
+}
+
+/// Summary values of a run (SI).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    /// Highest Reynolds number per conductor, and when.
+    pub max_reynolds: Vec<(f64, f64)>,
+    /// Lowest absolute P1 per unit, Pa, and when.
+    pub min_p1_abs: Vec<(f64, f64)>,
+    /// Smallest fraction of V30 left per unit.
+    pub min_gas_fraction: Vec<f64>,
+    /// Peak tyre force per axle, N, and when.
+    pub peak_tyre_force: Vec<(f64, f64)>,
+    /// Integrator statistics: accepted and rejected steps, rhs evaluations.
+    pub steps_accepted: u64,
+    pub steps_rejected: u64,
+    pub rhs_evaluations: u64,
+}
+
+/// Sampled time histories, `[channel][sample]`, SI, absolute values.
+#[derive(Clone, Debug, Default)]
+pub struct Histories {
+    pub time: Vec<f64>,
+    pub road_height: Vec<Vec<f64>>,
+    pub tyre_force: Vec<Vec<f64>>,
+    pub strut_force: Vec<Vec<f64>>,
+    pub stroke: Vec<Vec<f64>>,
+    pub p3_abs: Vec<Vec<f64>>,
+    pub p1: Vec<Vec<f64>>,
+    pub valve_flow: Vec<Vec<f64>>,
+    pub conductor_flow: Vec<Vec<f64>>,
+    pub reynolds: Vec<Vec<f64>>,
+    /// Full state at each sample (for tests and restarts).
+    pub state: Vec<Vec<f64>>,
+}
+
+/// The result of a run: status, histories, events and summary.
+#[derive(Clone, Debug)]
+pub struct SimResult {
+    pub status: RunStatus,
+    pub histories: Histories,
+    pub events: Vec<Event>,
+    pub summary: Summary,
+}
+
+impl SimResult {
+    /// Human-readable warnings (Reynolds above 2300, cavitation margin, lift-off,
+    /// stroke limits), each naming what and when.
+    pub fn warnings(&self, model: &Model, settings: &SimSettings) -> Vec<String> {
+        let mut w = Vec::new();
+        for (c, &(re, t)) in self.summary.max_reynolds.iter().enumerate() {
+            if re > REYNOLDS_LIMIT {
+                w.push(format!(
+                    "conductor {}: Reynolds number reached {re:.0} at t = {t:.3} s, above {REYNOLDS_LIMIT}: the laminar (Hagen-Poiseuille) law no longer holds",
+                    model.conductors[c].name
+                ));
+            }
+        }
+        for (u, &(p, t)) in self.summary.min_p1_abs.iter().enumerate() {
+            if p < settings.cavitation_margin_pa {
+                w.push(format!(
+                    "unit {}: oil pressure P1 fell to {:.1} kPa absolute at t = {t:.3} s (below the {:.0} kPa cavitation margin)",
+                    model.units[u].name,
+                    p * 1e-3,
+                    settings.cavitation_margin_pa * 1e-3
+                ));
+            }
+        }
+        for e in &self.events {
+            match e {
+                Event::LiftOff { axle, time } => {
+                    w.push(format!("axle {axle}: tyre lifted off at t = {time:.3} s"))
+                }
+                Event::StrokeLimit {
+                    unit,
+                    time,
+                    stroke_m,
+                } => w.push(format!(
+                    "unit {unit}: stroke {:.1} mm left the stroke limits at t = {time:.3} s",
+                    stroke_m * 1e3
+                )),
+                Event::TouchDown { .. } => {}
+            }
+        }
+        if let RunStatus::GasBottomedOut { unit, time } = &self.status {
+            w.push(format!(
+                "unit {unit}: gas volume ran out at t = {time:.3} s; the run stopped there"
+            ));
+        }
+        if let RunStatus::IntegratorFailed { time, reason } = &self.status {
+            w.push(format!(
+                "the integrator stopped at t = {time:.3} s: {reason}"
+            ));
+        }
+        w
+    }
+}
+
+/// The model driven by a road: the ODE the integrator sees.
+struct Driven<'a, R> {
+    model: &'a Model,
+    road: &'a AxleInputs<R>,
+    ws: Internals,
+    inputs: Vec<RoadInput>,
+    zr: Vec<f64>,
+    zr_dot: Vec<f64>,
+}
+
+impl<R: RoadProfile> Driven<'_, R> {
+    fn eval(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
+        self.road
+            .inputs_into(t, &mut self.inputs)
+            .expect("buffer sized to the axles");
+        for (i, r) in self.inputs.iter().enumerate() {
+            self.zr[i] = r.height;
+            self.zr_dot[i] = r.velocity;
+        }
+        self.model.rhs(x, &self.zr, &self.zr_dot, &mut self.ws, dx)
+    }
+}
+
+impl<R: RoadProfile> hps_ode::OdeSystem for Driven<'_, R> {
+    type Error = ModelError;
+    fn dim(&self) -> usize {
+        self.model.n_states()
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
+        match self.eval(t, x, dx) {
+            // A trial stage that empties a gas volume is outside the model's
+            // domain: reject it (the integrator shrinks the step). A real
+            // bottoming-out is caught by the observer's gas margin first.
+            Err(ModelError::GasExhausted { .. }) => {
+                dx.iter_mut().for_each(|v| *v = f64::NAN);
+                Ok(())
+            }
+            other => other,
+        }
+    }
+}
+
+struct Recorder<'a, R> {
+    sys: Driven<'a, R>,
+    settings: &'a SimSettings,
+    next_sample: usize,
+    dt: f64,
+    n_samples: usize,
+    buf: Vec<f64>,
+    dx: Vec<f64>,
+    h: Histories,
+    events: Vec<Event>,
+    lifted: Vec<bool>,
+    beyond_limit: Vec<bool>,
+    summary: Summary,
+    bottomed: Option<(String, f64)>,
+    progress: &'a mut dyn FnMut(f64),
+    t_end: f64,
+}
+
+impl<R: RoadProfile> Recorder<'_, R> {
+    /// Records outputs at time `t` and state `x`; `sample` adds them to the histories.
+    fn record(&mut self, t: f64, x: &[f64], sample: bool) {
+        let mut dx = std::mem::take(&mut self.dx);
+        let ok = self.sys.eval(t, x, &mut dx).is_ok();
+        self.dx = dx;
+        if !ok {
+            return;
+        }
+        let m = self.sys.model;
+        let ws = &self.sys.ws;
+        for (c, q) in ws.conductor_flow.iter().enumerate() {
+            let re = m.reynolds(c, *q);
+            if re > self.summary.max_reynolds[c].0 {
+                self.summary.max_reynolds[c] = (re, t);
+            }
+        }
+        for (u, up) in m.units.iter().enumerate() {
+            let p = ws.p1[u] + P_ATM;
+            if p < self.summary.min_p1_abs[u].0 {
+                self.summary.min_p1_abs[u] = (p, t);
+            }
+            let frac = (up.v30 - ws.gas_dv[u]) / up.v30;
+            self.summary.min_gas_fraction[u] = self.summary.min_gas_fraction[u].min(frac);
+            if frac < self.settings.gas_margin && self.bottomed.is_none() {
+                self.bottomed = Some((up.name.clone(), t));
+            }
+            if let Some([lo, hi]) = up.stroke_limits {
+                let s = ws.stroke[u];
+                let out = s < lo || s > hi;
+                if out && !self.beyond_limit[u] {
+                    self.events.push(Event::StrokeLimit {
+                        unit: up.name.clone(),
+                        time: t,
+                        stroke_m: s,
+                    });
+                }
+                self.beyond_limit[u] = out;
+            }
+        }
+        for (a, ax) in m.axles.iter().enumerate() {
+            let f = ws.tyre_force[a];
+            if f > self.summary.peak_tyre_force[a].0 {
+                self.summary.peak_tyre_force[a] = (f, t);
+            }
+            if ws.lifted_off[a] != self.lifted[a] {
+                self.events.push(if ws.lifted_off[a] {
+                    Event::LiftOff {
+                        axle: ax.name.clone(),
+                        time: t,
+                    }
+                } else {
+                    Event::TouchDown {
+                        axle: ax.name.clone(),
+                        time: t,
+                    }
+                });
+                self.lifted[a] = ws.lifted_off[a];
+            }
+        }
+        if sample {
+            let h = &mut self.h;
+            h.time.push(t);
+            for (a, r) in self.sys.zr.iter().enumerate() {
+                h.road_height[a].push(*r);
+                h.tyre_force[a].push(ws.tyre_force[a]);
+            }
+            for u in 0..m.units.len() {
+                h.strut_force[u].push(ws.strut_force[u]);
+                h.stroke[u].push(ws.stroke[u]);
+                h.p3_abs[u].push(ws.p3_abs[u]);
+                h.p1[u].push(ws.p1[u]);
+                h.valve_flow[u].push(ws.valve_flow[u]);
+            }
+            for (c, q) in ws.conductor_flow.iter().enumerate() {
+                h.conductor_flow[c].push(*q);
+                h.reynolds[c].push(m.reynolds(c, *q));
+            }
+            h.state.push(x.to_vec());
+        }
+    }
+}
+
+impl<R: RoadProfile> Observer for Recorder<'_, R> {
+    fn start(&mut self, t0: f64, y0: &[f64]) -> Control {
+        if self.n_samples > 0 && (t0 - 0.0).abs() < 1e-15 {
+            self.record(t0, y0, true);
+            self.next_sample = 1;
+        }
+        Control::Continue
+    }
+
+    fn step(&mut self, step: &AcceptedStep<'_>) -> Control {
+        while self.next_sample < self.n_samples {
+            let ts = self.next_sample as f64 * self.dt;
+            if ts > step.t_new {
+                break;
+            }
+            let mut buf = std::mem::take(&mut self.buf);
+            step.interpolant.eval(ts, &mut buf);
+            self.record(ts, &buf, true);
+            self.buf = buf;
+            self.next_sample += 1;
+        }
+        // Events and extremes also at every step end, between samples.
+        self.record(step.t_new, step.y_new, false);
+        (self.progress)(step.t_new / self.t_end);
+        if self.bottomed.is_some() {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
+    }
+}
+
+/// Runs the model from its static equilibrium at t = 0 to `t_end` (s) over
+/// the given road, sampling at `settings.sample_rate_hz` from t = 0.
+/// `progress` receives the fraction done (for a progress bar; pass `&mut |_| {}`).
+pub fn simulate<R: RoadProfile>(
+    model: &Model,
+    road: &AxleInputs<R>,
+    t_end: f64,
+    settings: &SimSettings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<SimResult, SimError> {
+    let check = |field: &'static str, v: f64, expected: &'static str| -> Result<(), SimError> {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(SimError::Setting {
+                field,
+                value: v,
+                expected,
+            })
+        }
+    };
+    check("t_end", t_end, "a positive duration in s")?;
+    check("rtol", settings.rtol, "a positive relative tolerance")?;
+    check("atol", settings.atol, "a positive absolute tolerance")?;
+    check("max_step", settings.max_step, "a positive step in s")?;
+    check(
+        "sample_rate_hz",
+        settings.sample_rate_hz,
+        "a positive rate in Hz",
+    )?;
+    if road.axle_count() != model.axles.len() {
+        return Err(SimError::Setting {
+            field: "road axle count",
+            value: road.axle_count() as f64,
+            expected: "one road input per axle",
+        });
+    }
+    let n = model.n_states();
+    let lay = &model.layout;
+    let area = model
+        .units
+        .iter()
+        .map(|u| u.area)
+        .fold(f64::INFINITY, f64::min);
+    let atol: Vec<f64> = (0..n)
+        .map(|i| {
+            let volume =
+                (i >= lay.n_mech() && i < lay.n_coords()) || i >= lay.n_coords() + lay.n_mech();
+            settings.atol * if volume { area } else { 1.0 }
+        })
+        .collect();
+    let ode = Settings {
+        rtol: Tolerance::Scalar(settings.rtol),
+        atol: Tolerance::PerComponent(atol),
+        max_step: settings.max_step,
+        ..Settings::default()
+    };
+    let na = model.axles.len();
+    let (nu, nc) = (model.units.len(), model.conductors.len());
+    let dt = 1.0 / settings.sample_rate_hz;
+    let n_samples = (t_end / dt + 1e-9).floor() as usize + 1;
+    let chans = |k: usize| vec![Vec::with_capacity(n_samples); k];
+    let mut rec = Recorder {
+        sys: Driven {
+            model,
+            road,
+            ws: model.workspace(),
+            inputs: vec![RoadInput::default(); na],
+            zr: vec![0.0; na],
+            zr_dot: vec![0.0; na],
+        },
+        settings,
+        next_sample: 0,
+        dt,
+        n_samples,
+        buf: vec![0.0; n],
+        dx: vec![0.0; n],
+        h: Histories {
+            time: Vec::with_capacity(n_samples),
+            road_height: chans(na),
+            tyre_force: chans(na),
+            strut_force: chans(nu),
+            stroke: chans(nu),
+            p3_abs: chans(nu),
+            p1: chans(nu),
+            valve_flow: chans(nu),
+            conductor_flow: chans(nc),
+            reynolds: chans(nc),
+            state: Vec::with_capacity(n_samples),
+        },
+        events: Vec::new(),
+        lifted: vec![false; na],
+        beyond_limit: vec![false; nu],
+        summary: Summary {
+            max_reynolds: vec![(0.0, 0.0); nc],
+            min_p1_abs: vec![(f64::INFINITY, 0.0); nu],
+            min_gas_fraction: vec![1.0; nu],
+            peak_tyre_force: vec![(f64::NEG_INFINITY, 0.0); na],
+            steps_accepted: 0,
+            steps_rejected: 0,
+            rhs_evaluations: 0,
+        },
+        bottomed: None,
+        progress,
+        t_end,
+    };
+    let breakpoints = road.breakpoints(0.0, t_end);
+    let x0 = model.equilibrium();
+    let mut sys = Driven {
+        model,
+        road,
+        ws: model.workspace(),
+        inputs: vec![RoadInput::default(); na],
+        zr: vec![0.0; na],
+        zr_dot: vec![0.0; na],
+    };
+    let outcome = integrate(&mut sys, 0.0, &x0, t_end, &breakpoints, &ode, &mut rec);
+    let status = match outcome {
+        Ok(o) => {
+            rec.summary.steps_accepted = o.stats.accepted;
+            rec.summary.steps_rejected = o.stats.rejected;
+            rec.summary.rhs_evaluations = o.stats.rhs_evaluations;
+            match (o.status, rec.bottomed.take()) {
+                (_, Some((unit, time))) => RunStatus::GasBottomedOut { unit, time },
+                (Status::Finished, None) => RunStatus::Finished,
+                (s, None) => RunStatus::IntegratorFailed {
+                    time: o.t,
+                    reason: format!("{s:?}"),
+                },
+            }
+        }
+        Err(IntegrationError::Rhs { t, source }) => RunStatus::IntegratorFailed {
+            time: t,
+            reason: source.to_string(),
+        },
+        Err(e) => return Err(SimError::Integrator(e.to_string())),
+    };
+    Ok(SimResult {
+        status,
+        histories: rec.h,
+        events: rec.events,
+        summary: rec.summary,
+    })
+}
+
+/// The speed-bump protocol of MODEL.md §3.9: the front axle reaches the bump
+/// at `lead_in` s (0.5), and the run ends `settle` s (4) after the rear axle
+/// leaves it. Returns the axle inputs and the end time, s.
+pub fn bump_protocol(
+    model: &Model,
+    bump: SpeedBump,
+    speed: Speed,
+    lead_in: f64,
+    settle: f64,
+) -> Result<(AxleInputs<SpeedBump>, f64), SimError> {
+    let positions: Vec<f64> = model.axles.iter().map(|a| a.x).collect();
+    let last = positions.iter().cloned().fold(0.0, f64::max);
+    let v = speed.mps();
+    let t_end = lead_in + (last + bump.length()) / v + settle;
+    let inputs = AxleInputs::new(bump, speed, positions, -lead_in * v)?;
+    Ok((inputs, t_end))
+}

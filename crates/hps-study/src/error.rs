@@ -1,0 +1,57 @@
+//! Typed errors of hps-study: bad settings name the field, the value and what
+//! was expected; failures of the lower layers are passed on with their own
+//! messages. Numerical outcomes (a fixed point that did not converge, a run
+//! that stopped early) are data in the results, never errors.
+
+/// Why a study could not be computed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StudyError {
+    /// A setting is out of range.
+    #[error("{field} = {value}: expected {expected}")]
+    Setting {
+        field: &'static str,
+        value: f64,
+        expected: &'static str,
+    },
+    /// The vehicle has no axle group, so there is no DLSC to compute.
+    #[error("vehicle {vehicle:?} has no axle group (`groups` is empty): load sharing needs at least one group")]
+    NoGroup { vehicle: String },
+    /// A design asks for a conductor diameter on a vehicle without conductors, or is invalid.
+    #[error("design: {0}")]
+    Vehicle(#[from] hps_model::VehicleError),
+    /// The linearisation failed.
+    #[error("linearisation: {0}")]
+    Linear(#[from] hps_linear::LinearError),
+    /// The frequency response could not be evaluated.
+    #[error("frequency response: {0}")]
+    Frf(#[from] hps_frf::FrfError),
+    /// A metric or the quadrature rejected its input.
+    #[error("metrics: {0}")]
+    Metrics(#[from] hps_metrics::MetricsError),
+    /// A road or speed parameter is invalid.
+    #[error("road: {0}")]
+    Road(#[from] hps_road::RoadError),
+    /// The nonlinear simulation could not start.
+    #[error("simulation: {0}")]
+    Sim(#[from] hps_sim::SimError),
+    /// The linear time-domain integration failed.
+    #[error("linear integration: {0}")]
+    Integrator(String),
+}
+
+pub(crate) fn positive(
+    field: &'static str,
+    value: f64,
+    expected: &'static str,
+) -> Result<(), StudyError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(StudyError::Setting {
+            field,
+            value,
+            expected,
+        })
+    }
+}

@@ -1,0 +1,45 @@
+//! Random-road and speed-bump studies of the hps truck: the stochastic valve
+//! linearisation, spectral and time-domain load-sharing metrics, and the
+//! paper's Tables 2–3 recomputed beside the published values
+//! (Saglam & Unlusoy 2016; physics in `shared/MODEL.md` §3.4, §3.9, §3.10, §4).
+//!
+//! - [`stochastic_linearisation`]: the fixed point
+//!   `R_eq = R_lam + √(8/π) k_v σ_q`, `σ_q² = ∫ |H_qv(f)|² G_z(f) df`;
+//! - [`spectral_load_sharing`]: DLC per axle and DLSC per axle group from
+//!   `H_i(f) = Σ_j G_ij(j2πf) e^{−j2πf τ_j}` and the ISO 8608 PSD;
+//! - [`time_domain_load_sharing`]: the same metrics from a seeded road,
+//!   nonlinear (`hps-sim`) or linear (integrated here);
+//! - [`table2`], [`table3`]: the paper's designs and speeds in parallel.
+//!
+//! Everything is SI inside; km/h, kN, kPa and % appear only in fields whose
+//! names say so. The crate does no IO: results are plain `serde::Serialize`
+//! structs for the CLI to print.
+
+mod design;
+mod error;
+mod response;
+mod road;
+mod spectral;
+mod stochastic;
+mod tables;
+mod time_domain;
+
+pub use design::Design;
+pub use error::StudyError;
+pub use road::{RoadSpectrum, RoadSummary};
+pub use spectral::{
+    spectral_load_sharing, SpectralAxle, SpectralGroup, SpectralLoadSharing, ValveChoice,
+};
+pub use stochastic::{
+    stochastic_linearisation, valve_flow_sigma, StochasticIterate, StochasticLinearisation,
+    StochasticSettings,
+};
+pub use tables::{
+    bump_peaks, paper_table3, table2, table3, table3_cell, BumpSettings, Table2, Table2Axle,
+    Table2Row, Table3, Table3Cell, Table3Settings, PAPER_TABLE2_KN, PAPER_TABLE3_PERCENT,
+    PAPER_TABLE3_SPEEDS_KMH,
+};
+pub use time_domain::{
+    time_domain_load_sharing, Dynamics, RandomRoadProtocol, TimeAxle, TimeDomainLoadSharing,
+    TimeGroup,
+};

@@ -1,0 +1,204 @@
+//! Spectral (first-order) load-sharing metrics of a design on a random road
+//! (MODEL §3.10): DLC of every axle and DLSC of every axle group, from the
+//! tyre-force response with the exact wheelbase delays
+//! `H_i(f) = Σ_j G_ij(j2πf) e^{−j2πf τ_j}` and the ISO 8608 temporal PSD,
+//! integrated over `[n_min V, n_max V]` by hps-metrics' adaptive quadrature.
+//!
+//! The valves are linearised for the road being analysed: by default the
+//! stochastic fixed point at that road and speed ("random-road analyses
+//! re-linearise at each speed", MODEL §3.4).
+
+use faer::c64;
+use hps_linear::{linearise, OutputSet, ValveLinearisation};
+use hps_metrics::{spectral_metrics, QuadConfig, SpectralConfig};
+use hps_model::Model;
+use serde::Serialize;
+
+use crate::response::{axle_delays, frequency_band, DelayedResponse};
+use crate::stochastic::{stochastic_linearisation, StochasticLinearisation, StochasticSettings};
+use crate::{RoadSpectrum, RoadSummary, StudyError};
+
+/// Which valve linearisation a random-road analysis uses.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ValveChoice {
+    /// The stochastic fixed point at the road analysed (the default).
+    StochasticAtRoad(StochasticSettings),
+    /// A given linearisation (e.g. one fixed point reused at other speeds).
+    Fixed(ValveLinearisation),
+}
+
+impl Default for ValveChoice {
+    fn default() -> Self {
+        ValveChoice::StochasticAtRoad(StochasticSettings::default())
+    }
+}
+
+/// Spectral statistics of one axle.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SpectralAxle {
+    pub name: String,
+    /// Static tyre load F_t0, N.
+    pub static_load_n: f64,
+    /// Standard deviation of the dynamic tyre force, N.
+    pub force_sigma_n: f64,
+    /// Dynamic load coefficient σ_F / F_t0, %.
+    pub dlc_percent: f64,
+    /// Gaussian fourth-power road-stress factor 1 + 6 DLC² + 3 DLC⁴, dimensionless.
+    pub road_stress_factor: f64,
+}
+
+/// Spectral DLSC of one axle group.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SpectralGroup {
+    pub name: String,
+    pub axles: Vec<String>,
+    /// DLSC of each axle of the group, %, in the order of `axles`.
+    pub dlsc_percent_per_axle: Vec<f64>,
+    /// The largest of them (for two axles they are equal), %.
+    pub dlsc_percent: f64,
+}
+
+/// Spectral load-sharing metrics of one design on one road.
+#[derive(Clone, Debug, Serialize)]
+pub struct SpectralLoadSharing {
+    pub vehicle: String,
+    pub road: RoadSummary,
+    /// How the valves were linearised.
+    pub valve_description: String,
+    /// Equivalent valve resistance per unit, Pa s/m³.
+    pub valve_resistance_pa_s_per_m3: Vec<f64>,
+    /// The fixed point, when the valves were linearised at this road.
+    pub stochastic: Option<StochasticLinearisation>,
+    pub axles: Vec<SpectralAxle>,
+    /// Unit names, in the order of `valve_flow_sigma_m3_per_s`.
+    pub units: Vec<String>,
+    /// Valve-flow standard deviation per unit under this linearisation, m³/s.
+    pub valve_flow_sigma_m3_per_s: Vec<f64>,
+    pub groups: Vec<SpectralGroup>,
+    /// True if every quadrature met its tolerance.
+    pub quadrature_converged: bool,
+    /// Integrand evaluations used (all quadratures), for the record.
+    pub quadrature_evaluations: usize,
+}
+
+/// Spectral DLC and DLSC of `model` on `road` (see the module docs). `quad`
+/// sets the quadrature of the metrics (the fixed point has its own).
+///
+/// # Errors
+/// Those of the fixed point, the linearisation, the frequency response and
+/// the metrics.
+pub fn spectral_load_sharing(
+    model: &Model,
+    road: &RoadSpectrum,
+    valve: &ValveChoice,
+    quad: &QuadConfig,
+) -> Result<SpectralLoadSharing, StudyError> {
+    let (valve, stochastic) = match valve {
+        ValveChoice::StochasticAtRoad(s) => {
+            let fp = stochastic_linearisation(model, road, s)?;
+            (fp.valve.clone(), Some(fp))
+        }
+        ValveChoice::Fixed(v) => (v.clone(), None),
+    };
+    let outputs = OutputSet {
+        valve_flows: true,
+        ..OutputSet::default()
+    };
+    let lin = linearise(model, &valve, outputs)?;
+    let na = model.axles.len();
+    let nu = model.units.len();
+    let mut resp = DelayedResponse::new(&lin.state_space, axle_delays(model, road))?;
+    let band = frequency_band(road)?;
+    let config = SpectralConfig {
+        band,
+        n_extra: 0,
+        hints_hz: resp.hints_hz(&band),
+        quad: quad.clone(),
+    };
+    let static_all: Vec<f64> = model.axles.iter().map(|a| a.f_t0).collect();
+    let mut all = vec![c64::new(0.0, 0.0); na + nu];
+
+    // Per-axle statistics and the valve flows in one quadrature: every axle
+    // is treated as one group, whose group-level DLS fields are not used.
+    let per_axle = {
+        let cfg = SpectralConfig {
+            n_extra: nu,
+            ..config.clone()
+        };
+        spectral_metrics(
+            &static_all,
+            &cfg,
+            |f| road.psd(f),
+            |f, h, extra| {
+                resp.eval(f, &mut all);
+                h.copy_from_slice(&all[..na]);
+                extra.copy_from_slice(&all[na..]);
+            },
+        )
+        .map_err(|e| resp.explain(e))?
+    };
+    let mut converged = per_axle.status.converged;
+    let mut evals = per_axle.status.n_evals;
+
+    let mut groups = Vec::new();
+    for g in &model.vehicle.groups {
+        let idx: Vec<usize> = g
+            .axles
+            .iter()
+            .map(|n| model.vehicle.axle_index(n).expect("validated group"))
+            .collect();
+        let loads: Vec<f64> = idx.iter().map(|&i| static_all[i]).collect();
+        let m = spectral_metrics(
+            &loads,
+            &config,
+            |f| road.psd(f),
+            |f, h, _| {
+                resp.eval(f, &mut all);
+                for (hk, &i) in h.iter_mut().zip(&idx) {
+                    *hk = all[i];
+                }
+            },
+        )
+        .map_err(|e| resp.explain(e))?;
+        converged &= m.status.converged;
+        evals += m.status.n_evals;
+        groups.push(SpectralGroup {
+            name: g.name.clone(),
+            axles: g.axles.clone(),
+            dlsc_percent_per_axle: m.axles.iter().map(|a| a.dlsc_percent).collect(),
+            dlsc_percent: m.max_dlsc_percent,
+        });
+    }
+    if let Some(e) = resp.error.take() {
+        return Err(StudyError::Frf(e));
+    }
+
+    Ok(SpectralLoadSharing {
+        vehicle: model.vehicle.name.clone(),
+        road: road.summary(),
+        valve_description: valve.describe(),
+        valve_resistance_pa_s_per_m3: valve.resistances(model)?,
+        stochastic,
+        axles: model
+            .axles
+            .iter()
+            .zip(&per_axle.axles)
+            .map(|(a, m)| SpectralAxle {
+                name: a.name.clone(),
+                static_load_n: a.f_t0,
+                force_sigma_n: m.force_sigma_n,
+                dlc_percent: m.dlc_percent,
+                road_stress_factor: m.road_stress_factor,
+            })
+            .collect(),
+        units: model.units.iter().map(|u| u.name.clone()).collect(),
+        valve_flow_sigma_m3_per_s: per_axle
+            .extra
+            .iter()
+            .map(|c| c.variance.max(0.0).sqrt())
+            .collect(),
+        groups,
+        quadrature_converged: converged,
+        quadrature_evaluations: evals,
+    })
+}

@@ -1,0 +1,247 @@
+//! Stochastic (Gaussian-equivalent) linearisation of the damper valves at a
+//! random road, iterated to a fixed point (MODEL §3.4).
+//!
+//! Each valve's turbulent law `Δp = k_v q|q|` is replaced by the resistance
+//! that is exact in the mean-square sense for a Gaussian flow of standard
+//! deviation `σ_q`: `R_eq = R_lam + √(8/π) k_v σ_q`. The σ_q it needs comes
+//! from the linear model it defines,
+//!
+//! ```text
+//!   σ_q,u² = ∫ |Σ_j H_qv,u j(j2πf) e^{−j2πf τ_j}|² G_z(f) df   over [n_min V, n_max V],
+//! ```
+//!
+//! so the pair is solved by relaxed fixed-point iteration: start from
+//! `σ_q = A_p × 0.05 m/s`, compute `σ̂_q` at the current `R_eq`, move `R_eq`
+//! half-way to `R_eq(σ̂_q)` (relaxation 0.5; since `R_eq` is affine in σ_q
+//! this is the same as relaxing σ_q), and stop when no `R_eq` changes by more
+//! than 1e-8 relative. In a connected unit σ_q is the valve flow, not
+//! `A_p σ_δ̇`: the conductor carries the rest.
+
+use faer::c64;
+use hps_linear::{linearise, OutputSet, ValveLinearisation};
+use hps_metrics::{integrate, QuadConfig, QuadStatus};
+use hps_model::Model;
+use serde::Serialize;
+
+use crate::error::positive;
+use crate::response::{axle_delays, frequency_band, DelayedResponse};
+use crate::{RoadSpectrum, RoadSummary, StudyError};
+
+/// Settings of [`stochastic_linearisation`]. Defaults in brackets.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StochasticSettings {
+    /// Starting stroke-velocity standard deviation, m/s [0.05]: σ_q starts at
+    /// `A_p ×` this in every unit.
+    pub initial_stroke_velocity_m_per_s: f64,
+    /// Relaxation α in (0, 1] [0.5]: `R ← (1 − α) R + α R_eq(σ̂_q)`.
+    pub relaxation: f64,
+    /// Stop when `max_u |ΔR_u| / R_u` falls below this, dimensionless [1e-8].
+    pub rel_tol: f64,
+    /// Largest number of iterations [100]; reaching it is reported in
+    /// [`StochasticLinearisation::converged`], not an error.
+    pub max_iterations: usize,
+    /// Quadrature of the flow variances (abscissa in Hz) [rel_tol 1e-10, so
+    /// that its error stays well below the fixed point's tolerance].
+    pub quad: QuadConfig,
+}
+
+impl Default for StochasticSettings {
+    fn default() -> Self {
+        StochasticSettings {
+            initial_stroke_velocity_m_per_s: 0.05,
+            relaxation: 0.5,
+            rel_tol: 1e-8,
+            max_iterations: 100,
+            quad: QuadConfig {
+                rel_tol: 1e-10,
+                ..QuadConfig::default()
+            },
+        }
+    }
+}
+
+impl StochasticSettings {
+    fn validate(&self) -> Result<(), StudyError> {
+        positive(
+            "initial_stroke_velocity_m_per_s",
+            self.initial_stroke_velocity_m_per_s,
+            "a positive stroke velocity in m/s",
+        )?;
+        if !(self.relaxation > 0.0 && self.relaxation <= 1.0) {
+            return Err(StudyError::Setting {
+                field: "relaxation",
+                value: self.relaxation,
+                expected: "a factor in (0, 1]",
+            });
+        }
+        positive("rel_tol", self.rel_tol, "a positive relative tolerance")?;
+        if self.max_iterations == 0 {
+            return Err(StudyError::Setting {
+                field: "max_iterations",
+                value: 0.0,
+                expected: "at least 1 iteration",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// One step of the fixed-point iteration.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StochasticIterate {
+    /// Equivalent valve resistance per unit used in this step, Pa s/m³.
+    pub resistance_pa_s_per_m3: Vec<f64>,
+    /// Valve-flow standard deviation per unit computed at that resistance, m³/s.
+    pub sigma_q_m3_per_s: Vec<f64>,
+    /// Largest relative change of the resistance this step caused, dimensionless.
+    pub relative_change: f64,
+}
+
+/// The result of the fixed-point iteration.
+#[derive(Clone, Debug, Serialize)]
+pub struct StochasticLinearisation {
+    /// The valve linearisation to use: `Stochastic(σ_q)` at the fixed point.
+    #[serde(skip)]
+    pub valve: ValveLinearisation,
+    /// [`ValveLinearisation::describe`] of `valve`.
+    pub valve_description: String,
+    pub road: RoadSummary,
+    /// Unit names, in the order of the per-unit vectors.
+    pub units: Vec<String>,
+    /// Final equivalent resistance per unit, Pa s/m³.
+    pub resistance_pa_s_per_m3: Vec<f64>,
+    /// Final valve-flow standard deviation per unit (the one `valve` holds), m³/s.
+    pub sigma_q_m3_per_s: Vec<f64>,
+    /// Iterations done.
+    pub iterations: usize,
+    /// True if the relative change fell below the tolerance.
+    pub converged: bool,
+    /// The last relative change of the resistances, dimensionless.
+    pub last_relative_change: f64,
+    /// Every step, first to last.
+    pub history: Vec<StochasticIterate>,
+}
+
+/// Standard deviation of every unit's valve flow (m³/s) for the linear model
+/// under `valve`, driven by `road` with exact wheelbase delays: the spectral
+/// integral in the module docs, by the adaptive quadrature of hps-metrics
+/// with the lightly damped modes as cuts. Also returns the quadrature status.
+///
+/// # Errors
+/// Those of the linearisation, the frequency response and the quadrature.
+pub fn valve_flow_sigma(
+    model: &Model,
+    road: &RoadSpectrum,
+    valve: &ValveLinearisation,
+    quad: &QuadConfig,
+) -> Result<(Vec<f64>, QuadStatus), StudyError> {
+    let outputs = OutputSet {
+        valve_flows: true,
+        ..OutputSet::default()
+    };
+    let lin = linearise(model, valve, outputs)?;
+    let na = model.axles.len();
+    let nu = model.units.len();
+    // Tyre forces come first; only the valve flows are needed here.
+    let rows: Vec<usize> = (na..na + nu).collect();
+    let ss = lin.state_space.select_outputs(&rows);
+    let mut resp = DelayedResponse::new(&ss, axle_delays(model, road))?;
+    let band = frequency_band(road)?;
+    let hints = resp.hints_hz(&band);
+    let mut h = vec![c64::new(0.0, 0.0); nu];
+    let q = integrate(
+        |f, out| {
+            resp.eval(f, &mut h);
+            let g = road.psd(f);
+            for (o, hu) in out.iter_mut().zip(&h) {
+                *o = hu.norm_sqr() * g;
+            }
+        },
+        nu,
+        band.f_min_hz(),
+        band.f_max_hz(),
+        &hints,
+        quad,
+    )
+    .map_err(|e| resp.explain(e))?;
+    if let Some(e) = resp.error.take() {
+        return Err(StudyError::Frf(e));
+    }
+    Ok((
+        q.values.iter().map(|v| v.max(0.0).sqrt()).collect(),
+        q.status,
+    ))
+}
+
+/// Solves the stochastic valve linearisation of `model` at `road` (see the
+/// module docs).
+///
+/// # Errors
+/// Invalid settings, or a failure of the linearisation, frequency response
+/// or quadrature. Non-convergence is not an error: see
+/// [`StochasticLinearisation::converged`].
+pub fn stochastic_linearisation(
+    model: &Model,
+    road: &RoadSpectrum,
+    settings: &StochasticSettings,
+) -> Result<StochasticLinearisation, StudyError> {
+    settings.validate()?;
+    let laws: Vec<_> = model.units.iter().map(|u| &u.valve).collect();
+    let mut sigma: Vec<f64> = model
+        .units
+        .iter()
+        .map(|u| u.area * settings.initial_stroke_velocity_m_per_s)
+        .collect();
+    let resist = |s: &[f64]| -> Vec<f64> {
+        laws.iter()
+            .zip(s)
+            .map(|(l, s)| l.stochastic_resistance(*s))
+            .collect()
+    };
+    let mut history = Vec::new();
+    let mut converged = false;
+    let mut change = f64::INFINITY;
+    for _ in 0..settings.max_iterations {
+        let r = resist(&sigma);
+        let (sigma_hat, _) = valve_flow_sigma(
+            model,
+            road,
+            &ValveLinearisation::Stochastic(sigma.clone()),
+            &settings.quad,
+        )?;
+        let next: Vec<f64> = sigma
+            .iter()
+            .zip(&sigma_hat)
+            .map(|(s, h)| s + settings.relaxation * (h - s))
+            .collect();
+        let r_next = resist(&next);
+        change = r
+            .iter()
+            .zip(&r_next)
+            .map(|(a, b)| (b - a).abs() / a)
+            .fold(0.0, f64::max);
+        history.push(StochasticIterate {
+            resistance_pa_s_per_m3: r,
+            sigma_q_m3_per_s: sigma_hat,
+            relative_change: change,
+        });
+        sigma = next;
+        if change < settings.rel_tol {
+            converged = true;
+            break;
+        }
+    }
+    let valve = ValveLinearisation::Stochastic(sigma.clone());
+    Ok(StochasticLinearisation {
+        valve_description: valve.describe(),
+        resistance_pa_s_per_m3: resist(&sigma),
+        valve,
+        road: road.summary(),
+        units: model.units.iter().map(|u| u.name.clone()).collect(),
+        sigma_q_m3_per_s: sigma,
+        iterations: history.len(),
+        converged,
+        last_relative_change: change,
+        history,
+    })
+}

@@ -1,0 +1,364 @@
+//! The paper's Tables 2 and 3 recomputed for any base vehicle, beside the
+//! paper's values (Saglam & Unlusoy 2016): peak tyre forces over the 5 km/h
+//! speed bump, and the tandem DLSC on a random road at 60–90 km/h, for the
+//! designs d = 10, 20, 30 mm and unconnected. Designs and speeds run in
+//! parallel (rayon).
+
+use hps_metrics::QuadConfig;
+use hps_model::{Model, Vehicle};
+use hps_road::{Band, RoadClass, Speed, SpeedBump};
+use hps_sim::{bump_protocol, simulate, RunStatus, SimSettings, REYNOLDS_LIMIT};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::positive;
+use crate::spectral::{spectral_load_sharing, ValveChoice};
+use crate::stochastic::StochasticSettings;
+use crate::time_domain::{time_domain_load_sharing, Dynamics, RandomRoadProtocol};
+use crate::{Design, RoadSpectrum, StudyError};
+
+/// The paper's Table 2, peak tyre force, kN: rows front, intermediate, rear
+/// axle; columns d = 10, 20, 30 mm, unconnected (the order of [`Design::paper`]).
+pub const PAPER_TABLE2_KN: [[f64; 4]; 3] = [
+    [46.7, 46.6, 46.7, 46.8],
+    [64.6, 56.7, 57.2, 81.4],
+    [68.0, 57.9, 57.4, 65.7],
+];
+
+/// The speeds of the paper's Table 3, km/h.
+pub const PAPER_TABLE3_SPEEDS_KMH: [f64; 4] = [60.0, 70.0, 80.0, 90.0];
+
+/// The paper's Table 3, tandem DLSC, %: rows d = 10, 20, 30 mm, unconnected;
+/// columns [`PAPER_TABLE3_SPEEDS_KMH`].
+pub const PAPER_TABLE3_PERCENT: [[f64; 4]; 4] = [
+    [1.36, 1.60, 2.06, 2.88],
+    [1.38, 2.32, 3.41, 4.55],
+    [1.92, 4.86, 7.47, 9.9],
+    [1.60, 1.83, 2.28, 3.24],
+];
+
+/// The speed-bump run of Table 2 (MODEL §3.9). Defaults in brackets.
+#[derive(Clone, Debug)]
+pub struct BumpSettings {
+    /// Bump height H, m [0.10].
+    pub height_m: f64,
+    /// Bump length L_b, m [1.0].
+    pub length_m: f64,
+    /// Speed [5 km/h].
+    pub speed: Speed,
+    /// Time at which the front axle reaches the bump, s [0.5].
+    pub lead_in_s: f64,
+    /// Time the run goes on after the rear axle leaves the bump, s [4].
+    pub settle_s: f64,
+    /// Integrator and diagnostics settings [hps-sim defaults].
+    pub sim: SimSettings,
+}
+
+impl Default for BumpSettings {
+    fn default() -> Self {
+        BumpSettings {
+            height_m: 0.10,
+            length_m: 1.0,
+            speed: Speed::from_kmh(5.0).expect("5 km/h is a valid speed"),
+            lead_in_s: 0.5,
+            settle_s: 4.0,
+            sim: SimSettings::default(),
+        }
+    }
+}
+
+/// Peak tyre force of one axle over the bump.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table2Axle {
+    pub name: String,
+    /// Peak (total) tyre force, kN, and when, s.
+    pub peak_kn: f64,
+    pub peak_time_s: f64,
+    /// The paper's value, kN (when the vehicle has the paper's three axles
+    /// and the design is one of the paper's).
+    pub paper_kn: Option<f64>,
+    /// `peak_kn − paper_kn`, kN.
+    pub difference_kn: Option<f64>,
+}
+
+/// One design over the bump.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table2Row {
+    pub design: String,
+    pub conductor_diameter_mm: Option<f64>,
+    pub axles: Vec<Table2Axle>,
+    /// Highest conductor Reynolds number of the run (None: unconnected).
+    pub max_reynolds: Option<f64>,
+    /// True if it exceeded 2300, where the laminar conductor law fails.
+    pub reynolds_above_laminar_limit: bool,
+    /// Lowest absolute oil pressure P1 per unit, kPa.
+    pub min_p1_abs_kpa: Vec<f64>,
+    pub finished: bool,
+    pub status: String,
+    pub warnings: Vec<String>,
+}
+
+/// Table 2 as computed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table2 {
+    pub bump_height_m: f64,
+    pub bump_length_m: f64,
+    pub speed_kmh: f64,
+    pub rows: Vec<Table2Row>,
+}
+
+/// Peak tyre forces of one design over the bump of `settings`.
+///
+/// # Errors
+/// Invalid bump or simulation settings.
+pub fn bump_peaks(
+    model: &Model,
+    design: &Design,
+    settings: &BumpSettings,
+) -> Result<Table2Row, StudyError> {
+    let bump = SpeedBump::new(settings.height_m, settings.length_m)?;
+    let (inputs, t_end) = bump_protocol(
+        model,
+        bump,
+        settings.speed,
+        settings.lead_in_s,
+        settings.settle_s,
+    )?;
+    let run = simulate(model, &inputs, t_end, &settings.sim, &mut |_| {})?;
+    let paper = (model.axles.len() == 3)
+        .then(|| design.paper_column())
+        .flatten();
+    let max_re = run
+        .summary
+        .max_reynolds
+        .iter()
+        .map(|r| r.0)
+        .reduce(f64::max);
+    Ok(Table2Row {
+        design: design.label(),
+        conductor_diameter_mm: design.diameter_mm(),
+        axles: model
+            .axles
+            .iter()
+            .zip(&run.summary.peak_tyre_force)
+            .enumerate()
+            .map(|(i, (a, &(f, t)))| {
+                let paper_kn = paper.map(|c| PAPER_TABLE2_KN[i][c]);
+                Table2Axle {
+                    name: a.name.clone(),
+                    peak_kn: f * 1e-3,
+                    peak_time_s: t,
+                    paper_kn,
+                    difference_kn: paper_kn.map(|p| f * 1e-3 - p),
+                }
+            })
+            .collect(),
+        max_reynolds: max_re,
+        reynolds_above_laminar_limit: max_re.is_some_and(|r| r > REYNOLDS_LIMIT),
+        min_p1_abs_kpa: run.summary.min_p1_abs.iter().map(|p| p.0 * 1e-3).collect(),
+        finished: run.status == RunStatus::Finished,
+        status: format!("{:?}", run.status),
+        warnings: run.warnings(model, &settings.sim),
+    })
+}
+
+/// Table 2 for `designs` of `base` (designs in parallel).
+///
+/// # Errors
+/// An invalid design for this vehicle, or those of [`bump_peaks`].
+pub fn table2(
+    base: &Vehicle,
+    designs: &[Design],
+    settings: &BumpSettings,
+) -> Result<Table2, StudyError> {
+    let rows = designs
+        .par_iter()
+        .map(|d| bump_peaks(&Model::new(&d.apply(base)?)?, d, settings))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Table2 {
+        bump_height_m: settings.height_m,
+        bump_length_m: settings.length_m,
+        speed_kmh: settings.speed.mps() * 3.6,
+        rows,
+    })
+}
+
+/// Settings of [`table3`]. Defaults in brackets.
+#[derive(Clone, Debug)]
+pub struct Table3Settings {
+    /// ISO 8608 class [A] and band, cycles/m [0.01–0.5]: the paper's are unknown (MODEL §5).
+    pub class: RoadClass,
+    pub band: Band,
+    /// Speeds, km/h [60, 70, 80, 90].
+    pub speeds_kmh: Vec<f64>,
+    /// Run the seeded nonlinear time-domain analysis too [true]; spectral only if false.
+    pub time_domain: bool,
+    /// Seed of the road, the same for every design and speed (paired
+    /// comparison) [2016].
+    pub seed: u64,
+    /// Analysed length D, m [1000].
+    pub length_m: f64,
+    /// Nonlinear-run settings [hps-sim defaults].
+    pub sim: SimSettings,
+    /// Stochastic fixed point at each speed [defaults].
+    pub stochastic: StochasticSettings,
+    /// Quadrature of the spectral metrics [hps-metrics defaults].
+    pub quad: QuadConfig,
+}
+
+impl Default for Table3Settings {
+    fn default() -> Self {
+        Table3Settings {
+            class: RoadClass::A,
+            band: Band::new(0.01, 0.5).expect("valid band"),
+            speeds_kmh: PAPER_TABLE3_SPEEDS_KMH.to_vec(),
+            time_domain: true,
+            seed: 2016,
+            length_m: 1000.0,
+            sim: SimSettings::default(),
+            stochastic: StochasticSettings::default(),
+            quad: QuadConfig::default(),
+        }
+    }
+}
+
+/// One design at one speed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table3Cell {
+    pub design: String,
+    pub conductor_diameter_mm: Option<f64>,
+    pub speed_kmh: f64,
+    /// The axle group whose DLSC is given (the vehicle's first group).
+    pub group: String,
+    /// Spectral DLSC under the stochastic linearisation at this road and speed, %.
+    pub spectral_dlsc_percent: f64,
+    /// Time-domain DLSC of the nonlinear model on the seeded road, % (None if
+    /// not run, or the run stopped early).
+    pub time_domain_dlsc_percent: Option<f64>,
+    /// The paper's value, %.
+    pub paper_dlsc_percent: Option<f64>,
+    /// Spectral DLC per axle, %.
+    pub spectral_dlc_percent: Vec<f64>,
+    /// Time-domain DLC per axle, % (empty if not run).
+    pub time_domain_dlc_percent: Vec<f64>,
+    /// Fixed-point iterations and whether they converged.
+    pub stochastic_iterations: usize,
+    pub stochastic_converged: bool,
+    /// Highest conductor Reynolds number of the nonlinear run.
+    pub max_reynolds: Option<f64>,
+    pub warnings: Vec<String>,
+}
+
+/// Table 3 as computed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table3 {
+    pub road_class: String,
+    pub band_cycles_per_m: [f64; 2],
+    pub seed: u64,
+    pub length_m: f64,
+    /// Cells in design-major order: every speed of the first design, then the next.
+    pub cells: Vec<Table3Cell>,
+}
+
+/// Tandem (first group) DLSC of one design at one speed: spectral under the
+/// stochastic linearisation there, and optionally time domain (nonlinear).
+///
+/// # Errors
+/// [`StudyError::NoGroup`], invalid settings, or a failure of the analyses.
+pub fn table3_cell(
+    model: &Model,
+    design: &Design,
+    speed_kmh: f64,
+    settings: &Table3Settings,
+) -> Result<Table3Cell, StudyError> {
+    let group = model
+        .vehicle
+        .groups
+        .first()
+        .ok_or_else(|| StudyError::NoGroup {
+            vehicle: model.vehicle.name.clone(),
+        })?;
+    positive("speed_kmh", speed_kmh, "a positive speed in km/h")?;
+    let road = RoadSpectrum {
+        class: settings.class,
+        band: settings.band,
+        speed: Speed::from_kmh(speed_kmh)?,
+    };
+    let spec = spectral_load_sharing(
+        model,
+        &road,
+        &ValveChoice::StochasticAtRoad(settings.stochastic.clone()),
+        &settings.quad,
+    )?;
+    let fp = spec.stochastic.as_ref().expect("stochastic at road");
+    let mut cell = Table3Cell {
+        design: design.label(),
+        conductor_diameter_mm: design.diameter_mm(),
+        speed_kmh,
+        group: group.name.clone(),
+        spectral_dlsc_percent: spec.groups[0].dlsc_percent,
+        time_domain_dlsc_percent: None,
+        paper_dlsc_percent: paper_table3(design, speed_kmh),
+        spectral_dlc_percent: spec.axles.iter().map(|a| a.dlc_percent).collect(),
+        time_domain_dlc_percent: Vec::new(),
+        stochastic_iterations: fp.iterations,
+        stochastic_converged: fp.converged,
+        max_reynolds: None,
+        warnings: Vec::new(),
+    };
+    if settings.time_domain {
+        let protocol = RandomRoadProtocol {
+            length_m: settings.length_m,
+            ..RandomRoadProtocol::new(&road, settings.seed)
+        };
+        let td =
+            time_domain_load_sharing(model, &protocol, &Dynamics::Nonlinear(settings.sim.clone()))?;
+        cell.time_domain_dlsc_percent = td.groups.first().map(|g| g.dlsc_percent);
+        cell.time_domain_dlc_percent = td.axles.iter().map(|a| a.dlc_percent).collect();
+        cell.max_reynolds = td.max_reynolds.iter().copied().reduce(f64::max);
+        cell.warnings = td.warnings;
+        if !td.finished {
+            cell.warnings
+                .push(format!("time-domain run stopped early: {}", td.status));
+        }
+    }
+    Ok(cell)
+}
+
+/// Table 3 for `designs` of `base` at `settings.speeds_kmh` (cells in parallel).
+///
+/// # Errors
+/// Those of [`table3_cell`], or an invalid design for this vehicle.
+pub fn table3(
+    base: &Vehicle,
+    designs: &[Design],
+    settings: &Table3Settings,
+) -> Result<Table3, StudyError> {
+    let models = designs
+        .iter()
+        .map(|d| Ok(Model::new(&d.apply(base)?)?))
+        .collect::<Result<Vec<_>, StudyError>>()?;
+    let jobs: Vec<(usize, f64)> = (0..designs.len())
+        .flat_map(|i| settings.speeds_kmh.iter().map(move |&v| (i, v)))
+        .collect();
+    let cells = jobs
+        .par_iter()
+        .map(|&(i, v)| table3_cell(&models[i], &designs[i], v, settings))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Table3 {
+        road_class: settings.class.letter().to_string(),
+        band_cycles_per_m: [settings.band.n_min(), settings.band.n_max()],
+        seed: settings.seed,
+        length_m: settings.length_m,
+        cells,
+    })
+}
+
+/// The paper's Table 3 value for a design and speed, %.
+pub fn paper_table3(design: &Design, speed_kmh: f64) -> Option<f64> {
+    let c = design.paper_column()?;
+    let s = PAPER_TABLE3_SPEEDS_KMH
+        .iter()
+        .position(|v| (v - speed_kmh).abs() < 1e-6)?;
+    Some(PAPER_TABLE3_PERCENT[c][s])
+}

@@ -1,0 +1,263 @@
+//! `hps frf`: the tyre-force transfer matrix G11…G33 (N/m) of several
+//! designs, as Bode and panel SVGs (the paper's Fig. 3 among them) and one
+//! CSV per design with unit-carrying columns.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Result};
+use hps_frf::{sweep_many, FrequencyGrid, FrequencyResponse};
+use hps_linear::{linearise, modes, OutputSet};
+use hps_report::{Axis, BodeCurve, BodeFigure, Panel, PanelFigure, Series, Table};
+
+use crate::design::{parse_designs, Design};
+use crate::io;
+use crate::linearise_cmd::parse_valve;
+use crate::out::outln;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Vehicle file (JSON).
+    pub vehicle: PathBuf,
+    /// Designs to compare: `unconnected` and/or conductor diameters in mm.
+    #[arg(long, default_value = "unconnected,10,20,30")]
+    pub designs: String,
+    /// Lowest frequency, Hz.
+    #[arg(long, default_value_t = 0.1)]
+    pub from_hz: f64,
+    /// Highest frequency, Hz.
+    #[arg(long, default_value_t = 30.0)]
+    pub to_hz: f64,
+    /// Points of the log grid before refinement near lightly damped poles.
+    #[arg(long, default_value_t = 400)]
+    pub points: usize,
+    /// Valve linearisation (see `hps linearise --help`).
+    #[arg(long, default_value = "stochastic")]
+    pub valve: String,
+    /// Include conductor line inertance (off in the paper).
+    #[arg(long)]
+    pub inertance: bool,
+    /// Output folder.
+    #[arg(long, default_value = "out/frf")]
+    pub out: PathBuf,
+}
+
+/// One computed design: its label, valve description and response.
+pub struct DesignFrf {
+    pub label: String,
+    pub valve: String,
+    pub response: FrequencyResponse,
+}
+
+/// Linearises every design and sweeps them in parallel on one grid, refined
+/// near the lightly damped poles of all of them.
+pub fn compute(
+    vehicle: &hps_model::Vehicle,
+    designs: &[Design],
+    valve: &str,
+    inertance: bool,
+    from_hz: f64,
+    to_hz: f64,
+    points: usize,
+) -> Result<Vec<DesignFrf>> {
+    let mut models = Vec::new();
+    for d in designs {
+        let v = d.apply(vehicle)?;
+        let v = if inertance { v.with_inertance(true) } else { v };
+        let m = hps_model::Model::new(&v)?;
+        let spec = parse_valve(valve, &m)?;
+        let lin = linearise(&m, &spec.valve, OutputSet::tyre_forces_only())?;
+        models.push((d.label(), spec.description, m, lin));
+    }
+    let mut poles = Vec::new();
+    for (_, _, m, lin) in &models {
+        poles.extend(modes(m, lin)?.iter().map(|md| md.eigenvalue));
+    }
+    let grid = FrequencyGrid::log_hz(from_hz, to_hz, points)?.refined_near_poles(&poles);
+    let ss: Vec<&hps_lti::StateSpace> = models.iter().map(|(_, _, _, l)| &l.state_space).collect();
+    let responses = sweep_many(&ss, &grid)?;
+    Ok(models
+        .into_iter()
+        .zip(responses)
+        .map(|((label, valve, _, _), response)| DesignFrf {
+            label,
+            valve,
+            response,
+        })
+        .collect())
+}
+
+fn axle_names(r: &FrequencyResponse) -> Vec<String> {
+    r.inputs()
+        .iter()
+        .map(|s| s.name.trim_start_matches("z_r_").to_string())
+        .collect()
+}
+
+/// A panel figure of the chosen (output, input) pairs, 1-based like G_ij.
+pub fn panel_figure(
+    frfs: &[DesignFrf],
+    pairs: &[(usize, usize)],
+    rows: usize,
+    cols: usize,
+    caption: &str,
+) -> PanelFigure {
+    let names = axle_names(&frfs[0].response);
+    let panels = pairs
+        .iter()
+        .map(|&(i, j)| Panel {
+            title: format!("G{i}{j}: F_t,{} per z_r,{}", names[i - 1], names[j - 1]),
+            x: Axis::log("Frequency [Hz]"),
+            y: Axis::log(format!("|G{i}{j}| [N/m]")),
+            series: frfs
+                .iter()
+                .map(|f| {
+                    Series::new(
+                        f.label.clone(),
+                        f.response.freq_hz(),
+                        f.response.magnitude(i - 1, j - 1),
+                    )
+                })
+                .collect(),
+        })
+        .collect();
+    PanelFigure {
+        caption: caption.to_string(),
+        rows,
+        cols,
+        panels,
+    }
+}
+
+pub fn bode_figure(frfs: &[DesignFrf], i: usize, j: usize, caption: &str) -> BodeFigure {
+    let mut fig = BodeFigure::new(caption, format!("|G{i}{j}| [N/m]"));
+    fig.curves = frfs
+        .iter()
+        .map(|f| BodeCurve {
+            label: f.label.clone(),
+            frequency: f.response.freq_hz(),
+            magnitude: f.response.magnitude(i - 1, j - 1),
+            phase: f.response.phase_unwrapped_deg(i - 1, j - 1),
+        })
+        .collect();
+    fig
+}
+
+/// The CSV of one design: `freq_hz`, then re, im, magnitude and unwrapped
+/// phase of every G_ij.
+pub fn csv_table(f: &DesignFrf) -> Result<Table> {
+    let r = &f.response;
+    let (p, m) = (r.outputs().len(), r.inputs().len());
+    let mut headers = vec!["freq_hz".to_string()];
+    for i in 1..=p {
+        for j in 1..=m {
+            for part in ["re_n_per_m", "im_n_per_m", "mag_n_per_m"] {
+                headers.push(format!("G{i}{j}_{part}"));
+            }
+            headers.push(format!("G{i}{j}_phase_deg"));
+        }
+    }
+    let mut t = Table::new(headers)?;
+    let freq = r.freq_hz();
+    let phases: Vec<Vec<f64>> = (0..p * m)
+        .map(|k| r.phase_unwrapped_deg(k / m, k % m))
+        .collect();
+    for (k, fh) in freq.iter().enumerate() {
+        let mut row = vec![*fh];
+        for i in 0..p {
+            for j in 0..m {
+                let g = r.get(i, j)[k];
+                row.extend([g.re, g.im, g.norm(), phases[i * m + j][k]]);
+            }
+        }
+        t.push_numbers(&row)?;
+    }
+    Ok(t)
+}
+
+pub fn file_stem(label: &str) -> String {
+    label
+        .replace("d = ", "d")
+        .replace(' ', "")
+        .replace('.', "p")
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let vehicle = io::read_vehicle(&a.vehicle)?;
+    let designs = parse_designs(&a.designs)?;
+    if designs.is_empty() {
+        bail!("--designs is empty: expected `unconnected` and/or diameters in mm");
+    }
+    if !(a.from_hz.is_finite() && a.to_hz.is_finite() && a.from_hz > 0.0 && a.to_hz > a.from_hz) {
+        bail!(
+            "--from-hz {} --to-hz {}: expected 0 < from < to, in Hz",
+            a.from_hz,
+            a.to_hz
+        );
+    }
+    if a.points < 2 {
+        bail!("--points = {}: expected at least 2 grid points", a.points);
+    }
+    let frfs = compute(
+        &vehicle,
+        &designs,
+        &a.valve,
+        a.inertance,
+        a.from_hz,
+        a.to_hz,
+        a.points,
+    )?;
+    let n = frfs[0].response.inputs().len();
+    let mut files: Vec<(String, String)> = Vec::new();
+    let all: Vec<(usize, usize)> = (1..=n).flat_map(|i| (1..=n).map(move |j| (i, j))).collect();
+    let caption = format!("{}: tyre force per road displacement", vehicle.name);
+    files.push((
+        "frf_matrix.svg".into(),
+        hps_report::panel_svg(&panel_figure(&frfs, &all, n, n, &caption))?,
+    ));
+    if n >= 3 {
+        let fig3 = panel_figure(
+            &frfs,
+            &[(2, 2), (2, 3), (3, 2), (3, 3)],
+            2,
+            2,
+            "Fig. 3 of the paper: tandem tyre-force FRFs",
+        );
+        files.push(("fig3.svg".into(), hps_report::panel_svg(&fig3)?));
+    }
+    for &(i, j) in &all {
+        if i <= j {
+            let c = format!("G{i}{j}: tyre force per road displacement");
+            files.push((
+                format!("bode_G{i}{j}.svg"),
+                hps_report::bode_svg(&bode_figure(&frfs, i, j, &c))?,
+            ));
+        }
+    }
+    for f in &frfs {
+        files.push((
+            format!("frf_{}.csv", file_stem(&f.label)),
+            hps_report::csv(&csv_table(f)?),
+        ));
+    }
+    for (name, data) in &files {
+        io::write_atomic(&a.out.join(name), data.as_bytes())?;
+    }
+    outln!(
+        "{caption}, {} frequencies from {} to {} Hz (log grid refined near lightly damped poles)",
+        frfs[0].response.omega().len(),
+        a.from_hz,
+        a.to_hz
+    );
+    for f in &frfs {
+        let r = &f.response;
+        outln!(
+            "  {:<14} method {:<10} valve: {}",
+            f.label,
+            r.method().name(),
+            f.valve
+        );
+    }
+    outln!("note: the linear model drops tyre lift-off (max(0, .)) and uses the valve linearisation above");
+    outln!("wrote {} files to {}", files.len(), a.out.display());
+    Ok(())
+}

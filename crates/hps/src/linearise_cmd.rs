@@ -1,0 +1,290 @@
+//! `hps linearise`: equilibrium, modal table, and the named state space as JSON.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Result};
+use hps_linear::{linearise, modes, OutputSet, ValveLinearisation};
+use hps_model::{Model, G};
+use serde::Serialize;
+
+use crate::design::DesignArgs;
+use crate::io;
+use crate::out::outln;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Vehicle file (JSON).
+    pub vehicle: PathBuf,
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Valve linearisation: `stochastic` (at the vehicle's reference road),
+    /// `tangent`, `harmonic:<stroke velocity amplitude, m/s>` or
+    /// `harmonic-flow:<valve flow amplitude, m^3/s>`.
+    #[arg(long, default_value = "stochastic")]
+    pub valve: String,
+    /// Include every output (strut forces, strokes, body acceleration, flows, pressures),
+    /// not only the tyre forces.
+    #[arg(long)]
+    pub all_outputs: bool,
+    /// Print the state space, operating point and modes as JSON instead of tables.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the JSON to this file (atomically) instead of stdout.
+    #[arg(long, requires = "json")]
+    pub out: Option<PathBuf>,
+}
+
+/// Parses `--valve`.
+/// A parsed `--valve`: the linearisation and the line that reports print for it.
+pub struct ValveSpec {
+    pub valve: ValveLinearisation,
+    pub description: String,
+}
+
+/// Parses `--valve` and, for `stochastic`, solves the fixed point at the
+/// vehicle's reference road (MODEL.md §3.4).
+pub fn parse_valve(s: &str, model: &Model) -> Result<ValveSpec> {
+    let plain = |valve: ValveLinearisation| ValveSpec {
+        description: valve.describe(),
+        valve,
+    };
+    let num = |t: &str, what: &str, unit: &str| -> Result<f64> {
+        match t.parse::<f64>() {
+            Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+            _ => bail!("--valve {what}: `{t}` is not a non-negative amplitude in {unit}"),
+        }
+    };
+    if s == "tangent" {
+        Ok(plain(ValveLinearisation::Tangent))
+    } else if s == "stochastic" {
+        let road = hps_study::RoadSpectrum::reference(&model.vehicle)?;
+        let st = hps_study::stochastic_linearisation(
+            model,
+            &road,
+            &hps_study::StochasticSettings::default(),
+        )?;
+        if !st.converged {
+            bail!(
+                "--valve stochastic: the fixed point did not converge in {} iterations",
+                st.iterations
+            );
+        }
+        let r = &st.road;
+        let description = format!(
+            "stochastic at ISO 8608 class {}, {}-{} cycles/m, {:.0} km/h ({} fixed-point iterations): {}",
+            r.class, r.band_cycles_per_m[0], r.band_cycles_per_m[1], r.speed_kmh, st.iterations, st.valve_description
+        );
+        Ok(ValveSpec {
+            valve: st.valve,
+            description,
+        })
+    } else if let Some(v) = s.strip_prefix("harmonic:") {
+        let v_hat = num(v, "harmonic", "m/s")?;
+        Ok(plain(ValveLinearisation::harmonic_stroke_velocity(
+            model, v_hat,
+        )))
+    } else if let Some(q) = s.strip_prefix("harmonic-flow:") {
+        let q = num(q, "harmonic-flow", "m^3/s")?;
+        Ok(plain(ValveLinearisation::Harmonic(vec![
+            q;
+            model.units.len()
+        ])))
+    } else {
+        bail!("--valve `{s}`: expected `stochastic`, `tangent`, `harmonic:<m/s>` or `harmonic-flow:<m^3/s>`")
+    }
+}
+
+#[derive(Serialize)]
+struct OperatingPoint {
+    body_mass_kg: f64,
+    pitch_inertia_kg_m2: f64,
+    cg_behind_front_axle_m: f64,
+    units: Vec<UnitPoint>,
+    axles: Vec<AxlePoint>,
+}
+
+#[derive(Serialize)]
+struct UnitPoint {
+    name: String,
+    static_gauge_pressure_p1_pa: f64,
+    static_gas_pressure_p3_abs_pa: f64,
+    static_strut_force_n: f64,
+    gas_stiffness_n_per_m: f64,
+    valve_resistance_pa_s_per_m3: f64,
+}
+
+#[derive(Serialize)]
+struct AxlePoint {
+    name: String,
+    static_tyre_force_n: f64,
+    lever_arm_m: f64,
+}
+
+#[derive(Serialize)]
+struct ModeJson {
+    label: String,
+    eigenvalue_re_per_s: f64,
+    eigenvalue_im_rad_per_s: f64,
+    natural_frequency_hz: f64,
+    damping_ratio: f64,
+}
+
+#[derive(Serialize)]
+struct Export {
+    tool: String,
+    vehicle: String,
+    valve_linearisation: String,
+    note: &'static str,
+    operating_point: OperatingPoint,
+    state_space: hps_lti::StateSpaceExport,
+    modes: Vec<ModeJson>,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let vehicle = args.design.apply(&io::read_vehicle(&args.vehicle)?)?;
+    let model = Model::new(&vehicle)?;
+    let spec = parse_valve(&args.valve, &model)?;
+    let valve = &spec.valve;
+    let outputs = if args.all_outputs {
+        OutputSet::all()
+    } else {
+        OutputSet::tyre_forces_only()
+    };
+    let lin = linearise(&model, valve, outputs)?;
+    let ms = modes(&model, &lin)?;
+    let resistances = valve.resistances(&model)?;
+    let ws = model.internals(
+        &model.equilibrium(),
+        &vec![0.0; model.axles.len()],
+        &vec![0.0; model.axles.len()],
+    )?;
+    let mut dx = vec![0.0; model.n_states()];
+    model.rhs(
+        &model.equilibrium(),
+        &vec![0.0; model.axles.len()],
+        &vec![0.0; model.axles.len()],
+        &mut model.workspace(),
+        &mut dx,
+    )?;
+    let residual = dx.iter().fold(0.0f64, |a, b| a.max(b.abs())) / G;
+
+    if args.json {
+        let export = Export {
+            tool: format!("hps {}", env!("CARGO_PKG_VERSION")),
+            vehicle: vehicle.name.clone(),
+            valve_linearisation: spec.description.clone(),
+            note: "x' = A x + B u, y = C x + D u + E du/dt; SI units; u = road displacement under each axle (m), \
+                   measured from the static equilibrium; tyre lift-off (max(0, .)) is dropped in the linear model",
+            operating_point: OperatingPoint {
+                body_mass_kg: model.body_mass,
+                pitch_inertia_kg_m2: model.pitch_inertia,
+                cg_behind_front_axle_m: model.x_g,
+                units: model
+                    .units
+                    .iter()
+                    .zip(&resistances)
+                    .map(|(u, r)| UnitPoint {
+                        name: u.name.clone(),
+                        static_gauge_pressure_p1_pa: u.p10,
+                        static_gas_pressure_p3_abs_pa: u.p30,
+                        static_strut_force_n: u.f0,
+                        gas_stiffness_n_per_m: u.gas_stiffness(),
+                        valve_resistance_pa_s_per_m3: *r,
+                    })
+                    .collect(),
+                axles: model
+                    .axles
+                    .iter()
+                    .map(|a| AxlePoint { name: a.name.clone(), static_tyre_force_n: a.f_t0, lever_arm_m: a.lever })
+                    .collect(),
+            },
+            state_space: lin.state_space.to_export(),
+            modes: ms
+                .iter()
+                .map(|m| ModeJson {
+                    label: m.kind.label(),
+                    eigenvalue_re_per_s: m.eigenvalue.re,
+                    eigenvalue_im_rad_per_s: m.eigenvalue.im,
+                    natural_frequency_hz: m.natural_hz,
+                    damping_ratio: m.damping_ratio,
+                })
+                .collect(),
+        };
+        let text = serde_json::to_string_pretty(&export)? + "\n";
+        match &args.out {
+            Some(p) => io::write_atomic(p, text.as_bytes())?,
+            None => crate::out::print(&text),
+        }
+        return Ok(());
+    }
+
+    outln!("{}", vehicle.name);
+    outln!("valve linearisation: {}", spec.description);
+    outln!();
+    outln!("Static equilibrium (design point)");
+    outln!(
+        "  sprung mass {:.1} kg, pitch inertia {:.0} kg m^2, CG {:.4} m behind the front axle",
+        model.body_mass,
+        model.pitch_inertia,
+        model.x_g
+    );
+    outln!("  residual |f(x0, 0)| = {residual:.2e} g");
+    outln!(
+        "  {:<6} {:>12} {:>12} {:>12} {:>12} {:>14}",
+        "unit",
+        "P1 [MPa]",
+        "P3 [MPa abs]",
+        "strut [kN]",
+        "tyre [kN]",
+        "k_gas [kN/m]"
+    );
+    for u in &model.units {
+        outln!(
+            "  {:<6} {:>12.4} {:>12.4} {:>12.3} {:>12.3} {:>14.1}",
+            u.name,
+            u.p10 * 1e-6,
+            u.p30 * 1e-6,
+            ws.strut_force[model.units.iter().position(|x| x.name == u.name).unwrap()] * 1e-3,
+            ws.tyre_force[u.axle] * 1e-3,
+            u.gas_stiffness() * 1e-3
+        );
+    }
+    for c in &model.conductors {
+        outln!(
+            "  conductor {}: {} -> {}, d = {:.1} mm, L = {:.2} m, G_c = {:.3e} m^3/(s Pa){}",
+            c.name,
+            model.units[c.from].name,
+            model.units[c.to].name,
+            c.diameter * 1e3,
+            c.length,
+            c.conductance,
+            if c.inertance > 0.0 {
+                format!(", inertance {:.3e} Pa s^2/m^3", c.inertance)
+            } else {
+                String::new()
+            }
+        );
+    }
+    outln!();
+    outln!("Modes ({} states)", lin.state_space.n_states());
+    outln!(
+        "  {:<26} {:>12} {:>12} {:>10} {:>24}",
+        "mode",
+        "f_n [Hz]",
+        "f_d [Hz]",
+        "zeta",
+        "eigenvalue [1/s]"
+    );
+    for m in &ms {
+        outln!(
+            "  {:<26} {:>12.4} {:>12.4} {:>10.4} {:>11.4} {:+11.4}j",
+            m.kind.label(),
+            m.natural_hz,
+            m.damped_hz,
+            m.damping_ratio,
+            m.eigenvalue.re,
+            m.eigenvalue.im
+        );
+    }
+    Ok(())
+}

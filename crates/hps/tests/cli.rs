@@ -1,0 +1,254 @@
+//! The `hps` binary end to end: bad input gives a clear error naming the
+//! field and a non-zero exit, never a panic; good input writes what it says.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const PAPER: &str = include_str!("../../../fixtures/saglam2016.json");
+
+fn hps(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hps"))
+        .args(args)
+        .output()
+        .expect("hps runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hps-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn fixture() -> String {
+    format!(
+        "{}/../../fixtures/saglam2016.json",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+/// Runs `hps linearise` on a modified fixture and expects failure with `needle` in stderr.
+fn expect_failure(text: &str, needle: &str) {
+    let dir = tmp("bad");
+    let path = dir.join(format!("v{}.json", text.len()));
+    std::fs::write(&path, text).unwrap();
+    let out = hps(&["linearise", path.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "stderr: {err}");
+    assert!(err.contains(needle), "expected `{needle}` in: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn bad_vehicle_files_fail_with_the_field_named() {
+    expect_failure("{ \"name\": ", "invalid vehicle file");
+    expect_failure(
+        &PAPER.replacen("\"body\": {", "\"body\": {\n \"colour\": 1,", 1),
+        "unknown field `colour`",
+    );
+    expect_failure(
+        &PAPER.replacen(
+            "\"unsprung_mass_kg\": 350.0",
+            "\"unsprung_mass_kg\": 0.0",
+            1,
+        ),
+        "axles[0].unsprung_mass_kg = 0",
+    );
+    expect_failure(
+        &PAPER.replacen(
+            "\"piston_area_m2\": 0.012271846",
+            "\"piston_area_m2\": -1",
+            1,
+        ),
+        "units[0].piston_area_m2 = -1",
+    );
+    expect_failure(
+        &PAPER.replacen("\"gas_volume_m3\": 0.001416074", "\"gas_volume_m3\": 0", 1),
+        "units[0].gas_volume_m3 = 0",
+    );
+    expect_failure(
+        &PAPER.replacen(
+            "\"pitch_inertia_kg_m2\": 31000.0",
+            "\"pitch_inertia_kg_m2\": NaN",
+            1,
+        ),
+        "invalid vehicle file",
+    );
+    expect_failure(
+        &PAPER.replacen("\"to\": \"R\"", "\"to\": \"X\"", 1),
+        "conductors[0].to = X",
+    );
+    expect_failure(
+        &PAPER.replacen(
+            "\"static_load_kg\": 4500.0",
+            "\"static_load_kg\": 4600.0",
+            1,
+        ),
+        "units M and R",
+    );
+    let out = hps(&["linearise", "/nonexistent/truck.json"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read vehicle file"));
+}
+
+#[test]
+fn bad_flags_fail_with_the_value_and_unit() {
+    let f = fixture();
+    for (args, needle) in [
+        (
+            vec!["linearise", &f, "--conductor-diameter-mm=-2"],
+            "--conductor-diameter-mm",
+        ),
+        (vec!["linearise", &f, "--valve", "harmonic:x"], "m/s"),
+        (vec!["simulate", "bump", &f, "--length-m", "0"], "m"),
+        (
+            vec!["simulate", "road", &f, "--speed-kmh", "80", "--class", "Q"],
+            "class",
+        ),
+        (
+            vec![
+                "simulate",
+                "road",
+                &f,
+                "--speed-kmh",
+                "80",
+                "--band-cycles-per-m",
+                "0.5,0.1",
+            ],
+            "band",
+        ),
+        (vec!["simulate", "road", &f, "--speed-kmh=-5"], "speed"),
+        (
+            vec![
+                "simulate",
+                "road",
+                &f,
+                "--speed-kmh",
+                "80",
+                "--profile-csv",
+                "/nonexistent.csv",
+            ],
+            "cannot read road profile",
+        ),
+        (vec!["frf", &f, "--designs", "unconnected,banana"], "banana"),
+        (
+            vec!["frf", &f, "--from-hz", "10", "--to-hz", "1"],
+            "--from-hz",
+        ),
+    ] {
+        let out = hps(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        // 1: a value the numerical crates reject; 2: clap's usage errors.
+        assert!(matches!(out.status.code(), Some(1 | 2)), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(
+            err.to_lowercase().contains(&needle.to_lowercase()),
+            "{args:?}: expected `{needle}` in {err}"
+        );
+    }
+}
+
+#[test]
+fn linearise_json_has_named_matrices_that_python_control_can_read() {
+    let out = hps(&["linearise", &fixture(), "--json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let ss = &v["state_space"];
+    let n = ss["states"].as_array().unwrap().len();
+    // d = 20 mm: 5 positions, 1 conductor volume, 5 velocities.
+    assert_eq!(n, 11);
+    assert_eq!(ss["A"].as_array().unwrap().len(), n);
+    assert_eq!(ss["B"][0].as_array().unwrap().len(), 3);
+    assert_eq!(ss["outputs"][1]["name"], "F_t_M");
+    assert_eq!(ss["outputs"][1]["unit"], "N");
+    assert!(v["valve_linearisation"]
+        .as_str()
+        .unwrap()
+        .starts_with("harmonic"));
+    // The static strut loads in the operating point equal (axle load − unsprung) g.
+    let f0 = v["operating_point"]["units"][1]["static_strut_force_n"]
+        .as_f64()
+        .unwrap();
+    assert!((f0 - (4500.0 - 550.0) * 9.81).abs() < 1e-6);
+}
+
+fn assert_files(dir: &Path, names: &[&str]) {
+    for n in names {
+        let p = dir.join(n);
+        let len = std::fs::metadata(&p)
+            .unwrap_or_else(|_| panic!("{} missing", p.display()))
+            .len();
+        assert!(len > 100, "{} is nearly empty", p.display());
+    }
+}
+
+#[test]
+fn frf_writes_svgs_and_a_csv_with_units() {
+    let dir = tmp("frf");
+    let out = hps(&[
+        "frf",
+        &fixture(),
+        "--points",
+        "60",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_files(
+        &dir,
+        &[
+            "fig3.svg",
+            "frf_matrix.svg",
+            "bode_G22.svg",
+            "frf_unconnected.csv",
+            "frf_d10mm.csv",
+        ],
+    );
+    let csv = std::fs::read_to_string(dir.join("frf_d20mm.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with("freq_hz,G11_re_n_per_m,G11_im_n_per_m,G11_mag_n_per_m,G11_phase_deg"),
+        "{header}"
+    );
+    let svg = std::fs::read_to_string(dir.join("fig3.svg")).unwrap();
+    assert!(
+        svg.contains("Frequency [Hz]") && svg.contains("d = 30 mm") && svg.contains("unconnected")
+    );
+}
+
+#[test]
+fn simulate_bump_writes_histories_and_is_repeatable() {
+    let dir = tmp("bump");
+    let run = || {
+        let out = hps(&[
+            "simulate",
+            "bump",
+            &fixture(),
+            "--conductor-diameter-mm",
+            "10",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        (
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            std::fs::read(dir.join("bump.csv")).unwrap(),
+        )
+    };
+    let (text, csv1) = run();
+    // MODEL.md §3.5: at d = 10 mm the bump drives the conductor past Re 2300.
+    assert!(
+        text.contains("warning: conductor MR: Reynolds number"),
+        "{text}"
+    );
+    let (_, csv2) = run();
+    assert_eq!(csv1, csv2, "same inputs must give byte-identical CSV");
+    assert_files(&dir, &["bump_tyre_forces.svg"]);
+}
