@@ -9,16 +9,18 @@ lint:
     cargo fmt --all -- --check
     cargo clippy --workspace --all-targets -- -D warnings
 
-# Frequency responses of the paper's truck (unconnected, 10, 20, 30 mm).
-frf:
-    cargo run --release -p hps -- frf fixtures/saglam2016.json --out reports/saglam2016/frf
+# The whole study of the bundled fixture (the README's main command).
+report:
+    cargo run --release -p hps -- report fixtures/saglam2016.json --out reports/saglam2016
 
-# The 5 km/h speed bump for each design.
-bump:
-    for d in 10 20 30; do cargo run --release -p hps -- simulate bump fixtures/saglam2016.json --conductor-diameter-mm $d --out reports/saglam2016/bump-d$d; done
-    cargo run --release -p hps -- simulate bump fixtures/saglam2016.json --unconnected --out reports/saglam2016/bump-unconnected
+# The paper's tables.
+tables:
+    cargo run --release -p hps -- table2 fixtures/saglam2016.json
+    cargo run --release -p hps -- table3 fixtures/saglam2016.json
 
 # Benchmarks (criterion).
 bench:
     cargo bench -p hps-frf
     cargo bench -p hps-sim
+    cargo bench -p hps-study
+    cargo bench -p hps-optim

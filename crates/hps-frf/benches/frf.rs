@@ -9,7 +9,7 @@
 //! - `naive/n…`: the dense LU per frequency on a subsample (its cost per
 //!   frequency does not depend on the grid), reported per frequency;
 //! - `hessenberg/n…`: the Hessenberg fallback per frequency, on a subsample;
-//! - `truck11/…`: the 11-state 3-axle stand-in, full 3×3 matrix at 10 000
+//! - `paper_truck/…`: the paper's truck (fixture, d = 20 mm, 11 states), full 3×3 matrix at 10 000
 //!   frequencies, whole sweep (setup included) and naive.
 
 #[path = "../tests/common/mod.rs"]
@@ -76,10 +76,21 @@ fn random_systems(c: &mut Criterion) {
     }
 }
 
+/// The paper's truck (fixture, d = 20 mm, 11 states), harmonic valve
+/// linearisation at 0.05 m/s: the model the CLI sweeps.
+fn paper_model() -> hps_lti::StateSpace {
+    let v = hps_model::Vehicle::from_json_str(include_str!("../../../fixtures/saglam2016.json")).unwrap();
+    let m = hps_model::Model::new(&v).unwrap();
+    let valve = hps_linear::ValveLinearisation::harmonic_stroke_velocity(&m, 0.05);
+    hps_linear::linearise(&m, &valve, hps_linear::OutputSet::tyre_forces_only())
+        .unwrap()
+        .state_space
+}
+
 fn truck(c: &mut Criterion) {
-    let model = common::three_axle_standin();
+    let model = paper_model();
     let grid = FrequencyGrid::log_hz(0.1, 30.0, 10_000).unwrap();
-    let mut g = c.benchmark_group("truck11");
+    let mut g = c.benchmark_group("paper_truck");
     g.sample_size(10)
         .warm_up_time(Duration::from_millis(200))
         .measurement_time(Duration::from_secs(2));

@@ -7,6 +7,7 @@ mod frf_cmd;
 mod io;
 mod linearise_cmd;
 mod out;
+mod report_cmd;
 mod simulate_cmd;
 mod tables_cmd;
 
@@ -26,6 +27,8 @@ enum Command {
     Linearise(linearise_cmd::Args),
     /// Frequency responses G11…G33 of several designs: SVGs and CSV.
     Frf(frf_cmd::Args),
+    /// The whole study as a folder with index.html, SVGs, CSVs and study.json.
+    Report(report_cmd::Args),
     /// The paper's Table 2: peak tyre forces over the 5 km/h bump.
     Table2(tables_cmd::Table2Args),
     /// The paper's Table 3: tandem DLSC on random roads, spectral and time domain.
@@ -42,6 +45,7 @@ fn main() {
         Command::Simulate(w) => simulate_cmd::run(w),
         Command::Frf(a) => frf_cmd::run(a),
         Command::Table2(a) => tables_cmd::run2(a),
+        Command::Report(a) => report_cmd::run(a),
         Command::Table3(a) => tables_cmd::run3(a),
     };
     if let Err(err) = result {

@@ -71,7 +71,7 @@ pub struct Table3Args {
     pub json: Option<PathBuf>,
 }
 
-fn base(vehicle: &PathBuf, inertance: bool) -> Result<hps_model::Vehicle> {
+fn base(vehicle: &std::path::Path, inertance: bool) -> Result<hps_model::Vehicle> {
     let v = io::read_vehicle(vehicle)?;
     Ok(if inertance { v.with_inertance(true) } else { v })
 }

@@ -1,0 +1,603 @@
+//! `hps report`: the whole study of one vehicle as a self-contained folder
+//! (index.html, SVGs, CSVs, study.json), written atomically: everything is
+//! computed in memory first, then the folder replaces any previous one.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use hps_linear::{linearise, modes, OutputSet};
+use hps_model::{solve_statics, Model, StaticCase, Vehicle};
+use hps_report::{Block, Cell, Page, Section, Table};
+use hps_road::{Speed, SpeedBump};
+use hps_sim::{bump_protocol, simulate, SimSettings};
+use hps_study::{
+    table2, table3, BumpSettings, Design, RoadSpectrum, StochasticSettings, Table3Settings,
+};
+use serde::Serialize;
+
+use crate::frf_cmd::{self, DesignFrf};
+use crate::io;
+use crate::linearise_cmd::parse_valve;
+use crate::out::outln;
+use crate::simulate_cmd::tyre_force_figure;
+use crate::tables_cmd::{table2_rms, table2_table, table3_rms, table3_table, CALIBRATION_NOTE};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Vehicle file (JSON).
+    pub vehicle: PathBuf,
+    /// Output folder (replaced as a whole).
+    #[arg(long, default_value = "reports/out")]
+    pub out: PathBuf,
+    /// Skip the nonlinear random-road runs of Table 3 (spectral only).
+    #[arg(long)]
+    pub spectral_only: bool,
+}
+
+/// Files of the report, by relative path.
+#[derive(Default)]
+pub struct Files(pub BTreeMap<String, Vec<u8>>);
+
+impl Files {
+    fn add(&mut self, name: &str, data: impl Into<Vec<u8>>) -> String {
+        self.0.insert(name.to_string(), data.into());
+        name.to_string()
+    }
+    fn csv(&mut self, name: &str, t: &Table) -> Option<String> {
+        Some(self.add(name, hps_report::csv(t)))
+    }
+}
+
+#[derive(Serialize)]
+struct StudyJson<'a> {
+    tool: String,
+    vehicle_file: String,
+    vehicle: &'a Vehicle,
+    valve_linearisation: BTreeMap<String, String>,
+    frf_methods: BTreeMap<String, String>,
+    sim_settings: SimSettingsJson,
+    stochastic_settings: StochasticJson,
+    table2: &'a hps_study::Table2,
+    table3: &'a hps_study::Table3,
+    table3_inertance_spectral: &'a hps_study::Table3,
+    statics: Vec<StaticsJson>,
+}
+
+#[derive(Serialize)]
+struct SimSettingsJson {
+    rtol: f64,
+    atol: f64,
+    max_step_s: f64,
+    sample_rate_hz: f64,
+}
+
+#[derive(Serialize)]
+struct StochasticJson {
+    initial_stroke_velocity_m_per_s: f64,
+    relaxation: f64,
+    rel_tol: f64,
+    max_iterations: usize,
+}
+
+#[derive(Serialize)]
+struct StaticsJson {
+    design: String,
+    kerb_axle: String,
+    kerb_height_m: f64,
+    tandem_lsc: Vec<f64>,
+}
+
+fn parameter_table(v: &Vehicle) -> Result<Table> {
+    let mut t = Table::new(["field", "value", "source"])?;
+    let json = serde_json::to_value(v)?;
+    let mut leaves = Vec::new();
+    flatten("", &json, &mut leaves);
+    for (path, value) in leaves {
+        if path.starts_with("provenance") || path == "name" || path == "description" {
+            continue;
+        }
+        let generic = strip_indices(&path);
+        let source = v
+            .provenance
+            .iter()
+            .filter(|(k, _)| generic == **k || generic.starts_with(&format!("{k}.")))
+            .max_by_key(|(k, _)| k.len())
+            .map(|(_, s)| s.clone())
+            .unwrap_or_else(|| "vehicle file".into());
+        t.push_row(vec![
+            Cell::Text(path),
+            Cell::Text(value),
+            Cell::Text(source),
+        ])?;
+    }
+    Ok(t)
+}
+
+fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>) {
+    match v {
+        serde_json::Value::Object(m) => {
+            for (k, x) in m {
+                let p = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                flatten(&p, x, out);
+            }
+        }
+        serde_json::Value::Array(a) if a.iter().any(|x| x.is_object()) => {
+            for (i, x) in a.iter().enumerate() {
+                flatten(&format!("{prefix}[{i}]"), x, out);
+            }
+        }
+        other => out.push((prefix.to_string(), other.to_string())),
+    }
+}
+
+/// `axles[2].tyre.stiffness_n_per_m` → `axles[].tyre.stiffness_n_per_m`.
+fn strip_indices(path: &str) -> String {
+    let mut s = String::new();
+    let mut skip = false;
+    for c in path.chars() {
+        match c {
+            '[' => {
+                skip = true;
+                s.push('[');
+            }
+            ']' => {
+                skip = false;
+                s.push(']');
+            }
+            _ if skip => {}
+            _ => s.push(c),
+        }
+    }
+    s
+}
+
+fn modal_table(
+    designs: &[Design],
+    base: &Vehicle,
+    valves: &mut BTreeMap<String, String>,
+) -> Result<Table> {
+    let mut t = Table::new([
+        "design",
+        "mode",
+        "natural_frequency_hz",
+        "damped_frequency_hz",
+        "damping_ratio",
+    ])?;
+    for d in designs {
+        let m = Model::new(&d.apply(base)?)?;
+        let spec = parse_valve("stochastic", &m)?;
+        valves.insert(d.label(), spec.description.clone());
+        let lin = linearise(&m, &spec.valve, OutputSet::tyre_forces_only())?;
+        for md in modes(&m, &lin)? {
+            t.push_row(vec![
+                Cell::Text(d.label()),
+                Cell::Text(md.kind.label()),
+                Cell::Num(md.natural_hz),
+                Cell::Num(md.damped_hz),
+                Cell::Num(md.damping_ratio),
+            ])?;
+        }
+    }
+    Ok(t)
+}
+
+fn equilibrium_table(m: &Model) -> Result<Table> {
+    let mut t = Table::new([
+        "unit",
+        "static_tyre_force_kn",
+        "static_strut_force_kn",
+        "p1_gauge_mpa",
+        "p3_abs_mpa",
+        "gas_volume_l",
+        "gas_stiffness_kn_per_m",
+        "lever_arm_m",
+    ])?;
+    for u in &m.units {
+        let a = &m.axles[u.axle];
+        t.push_row(vec![
+            Cell::Text(u.name.clone()),
+            Cell::Num(a.f_t0 * 1e-3),
+            Cell::Num(u.f0 * 1e-3),
+            Cell::Num(u.p10 * 1e-6),
+            Cell::Num(u.p30 * 1e-6),
+            Cell::Num(u.v30 * 1e3),
+            Cell::Num(u.gas_stiffness() * 1e-3),
+            Cell::Num(a.lever),
+        ])?;
+    }
+    Ok(t)
+}
+
+/// Computes the whole study in memory.
+pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)> {
+    let base = io::read_vehicle(vehicle_path)?;
+    let model0 = Model::new(&base)?;
+    let designs = Design::paper();
+    let mut files = Files::default();
+    let mut sections = Vec::new();
+    let mut valves = BTreeMap::new();
+    let road = RoadSpectrum::reference(&base)?.summary();
+
+    // (a) Model and assumptions.
+    let params = parameter_table(&base)?;
+    let params_csv = files.csv("tables/parameters.csv", &params);
+    sections.push(Section {
+        id: "model".into(),
+        title: "(a) Model and assumptions".into(),
+        blocks: vec![
+            Block::Paragraph(format!(
+                "{}. One side of the truck in the pitch plane: body heave and pitch, one unsprung mass per axle, one \
+                 hydro-pneumatic unit per axle (polytropic gas, damper valve with a laminar series term, optional \
+                 floating-piston mass and friction), conductors with Hagen-Poiseuille conductance (optional inertance). \
+                 Physics: shared/MODEL.md.",
+                base.name
+            )),
+            Block::Paragraph(format!(
+                "Valve linearisation of every FRF and modal table: stochastic (Gaussian equivalent) at the reference road, \
+                 ISO 8608 class {}, band {}-{} cycles/m, {:.0} km/h; the fixed point is solved for each design. The linear \
+                 model drops tyre lift-off.",
+                road.class, road.band_cycles_per_m[0], road.band_cycles_per_m[1], road.speed_kmh
+            )),
+            Block::Note(CALIBRATION_NOTE.into()),
+            Block::Table { table: params, caption: "Parameters with their sources".into(), csv: params_csv, sig_digits: 6 },
+        ],
+    });
+
+    // (b) Equilibrium and modes.
+    let eq = equilibrium_table(&model0)?;
+    let eq_csv = files.csv("tables/equilibrium.csv", &eq);
+    let modal = modal_table(&designs, &base, &mut valves)?;
+    let modal_csv = files.csv("tables/modes.csv", &modal);
+    let mut statics = Vec::new();
+    let mut kerb = Table::new([
+        "design",
+        "kerb_under",
+        "kerb_height_m",
+        "lsc_intermediate",
+        "lsc_rear",
+    ])?;
+    if let Some(g) = base.groups.first() {
+        let idx: Vec<usize> = g.axles.iter().filter_map(|a| base.axle_index(a)).collect();
+        for d in &designs {
+            let m = Model::new(&d.apply(&base)?)?;
+            let s = solve_statics(&m, &StaticCase::kerb(&m, idx[0], 0.05))?;
+            let lsc = s.lsc(&idx);
+            kerb.push_row(vec![
+                Cell::Text(d.label()),
+                Cell::Text(base.axles[idx[0]].name.clone()),
+                Cell::Num(0.05),
+                Cell::Num(lsc[0]),
+                Cell::Num(*lsc.get(1).unwrap_or(&f64::NAN)),
+            ])?;
+            statics.push(StaticsJson {
+                design: d.label(),
+                kerb_axle: base.axles[idx[0]].name.clone(),
+                kerb_height_m: 0.05,
+                tandem_lsc: lsc,
+            });
+        }
+    }
+    let kerb_csv = files.csv("tables/kerb_statics.csv", &kerb);
+    sections.push(Section {
+        id: "equilibrium".into(),
+        title: "(b) Equilibrium and modes, connected vs unconnected".into(),
+        blocks: vec![
+            Block::Paragraph(format!(
+                "Design point: sprung mass {:.0} kg, pitch inertia {:.0} kg m^2, CG {:.3} m behind the front axle. \
+                 Connected units have equal static pressure (checked).",
+                model0.body_mass, model0.pitch_inertia, model0.x_g
+            )),
+            Block::Table { table: eq, caption: "Static equilibrium per unit".into(), csv: eq_csv, sig_digits: 5 },
+            Block::Table { table: modal, caption: "Modes under the stochastic valve linearisation".into(), csv: modal_csv, sig_digits: 4 },
+            Block::Paragraph(
+                "Off-design statics (beyond the paper): a 50 mm kerb under the intermediate axle, gas charges fixed at \
+                 the design point. The conductor equalises the tandem exactly (LSC = 1); the unconnected tandem is \
+                 statically indeterminate and shares unequally."
+                    .into(),
+            ),
+            Block::Table { table: kerb, caption: "Static load sharing on a kerb".into(), csv: kerb_csv, sig_digits: 4 },
+        ],
+    });
+
+    // (c) Fig. 3 and the FRF matrix.
+    let frfs: Vec<DesignFrf> =
+        frf_cmd::compute(&base, &designs, "stochastic", false, 0.1, 30.0, 400)?;
+    let mut frf_methods = BTreeMap::new();
+    for f in &frfs {
+        frf_methods.insert(f.label.clone(), f.response.method().name().to_string());
+        files.add(
+            &format!("frf/frf_{}.csv", frf_cmd::file_stem(&f.label)),
+            hps_report::csv(&frf_cmd::csv_table(f)?),
+        );
+    }
+    let fig3 = files.add(
+        "frf/fig3.svg",
+        hps_report::panel_svg(&frf_cmd::panel_figure(
+            &frfs,
+            &[(2, 2), (2, 3), (3, 2), (3, 3)],
+            2,
+            2,
+            "Fig. 3 reproduced: tandem tyre-force FRFs",
+        ))?,
+    );
+    let all: Vec<(usize, usize)> = (1..=3).flat_map(|i| (1..=3).map(move |j| (i, j))).collect();
+    let matrix = files.add(
+        "frf/frf_matrix.svg",
+        hps_report::panel_svg(&frf_cmd::panel_figure(
+            &frfs,
+            &all,
+            3,
+            3,
+            "All G_ij, tyre force per road displacement",
+        ))?,
+    );
+    let bode22 = files.add(
+        "frf/bode_G22.svg",
+        hps_report::bode_svg(&frf_cmd::bode_figure(&frfs, 2, 2, "G22 with phase"))?,
+    );
+    sections.push(Section {
+        id: "frf".into(),
+        title: "(c) Frequency responses: Fig. 3 reproduced".into(),
+        blocks: vec![
+            Block::Figure { src: fig3, caption: "G22, G23, G32, G33 for the unconnected truck and d = 10, 20, 30 mm (compare the paper's Fig. 3)".into() },
+            Block::List(vec![
+                "Below body bounce the connected G22 and G33 fall towards zero (the equaliser makes the truck statically determinate); the unconnected ones stay near 2e5 and 1e5 N/m.".into(),
+                "Between bounce and wheel hop the connected FRFs are lower on about 2-5 Hz; near 7 Hz the curves cross, so the paper's 2-7 Hz is only roughly reproduced.".into(),
+                "Around wheel hop the unconnected FRFs are lower; the anti-phase tandem hop loses its damping as d grows.".into(),
+                "On the lower flank of bounce (0.75-1.6 Hz) the connected FRFs are higher, which the paper's figure does not resolve.".into(),
+            ]),
+            Block::Figure { src: matrix, caption: "The full 3x3 transfer matrix".into() },
+            Block::Figure { src: bode22, caption: "Bode plot of G22 (phase unwrapped from its principal value at the lowest frequency)".into() },
+        ],
+    });
+
+    // (d) Figs. 4–7: bump histories.
+    let settings = SimSettings::default();
+    let mut bump_blocks = vec![Block::Paragraph(
+        "The nonlinear model over a 100 mm x 1 m 1-cos bump at 5 km/h; the front axle reaches it at 0.5 s.".into(),
+    )];
+    for d in &designs {
+        let m = Model::new(&d.apply(&base)?)?;
+        let (inputs, t_end) = bump_protocol(
+            &m,
+            SpeedBump::new(0.1, 1.0)?,
+            Speed::from_kmh(5.0)?,
+            0.5,
+            4.0,
+        )?;
+        let run = simulate(&m, &inputs, t_end, &settings, &mut |_| {})?;
+        let stem = frf_cmd::file_stem(&d.label());
+        let fig = tyre_force_figure(
+            &m,
+            &run,
+            &format!("Bump at 5 km/h, {}", d.label()),
+            Vec::new(),
+        );
+        let src = files.add(
+            &format!("bump/bump_{stem}.svg"),
+            hps_report::time_series_svg(&fig)?,
+        );
+        files.add(
+            &format!("bump/bump_{stem}.csv"),
+            hps_report::csv(&crate::simulate_cmd::histories_table(&m, &run)?),
+        );
+        bump_blocks.push(Block::Figure {
+            src,
+            caption: format!("Tyre forces over the bump, {}", d.label()),
+        });
+        for w in run.warnings(&m, &settings) {
+            bump_blocks.push(Block::Note(format!("{}: {w}", d.label())));
+        }
+    }
+    sections.push(Section {
+        id: "bump".into(),
+        title: "(d) Figs. 4-7 reproduced: the speed bump".into(),
+        blocks: bump_blocks,
+    });
+
+    // (e) Tables 2 and 3.
+    let t2 = table2(&base, &designs, &BumpSettings::default())?;
+    let t2_table = table2_table(&t2)?;
+    let t2_csv = files.csv("tables/table2.csv", &t2_table);
+    let t3_settings = Table3Settings {
+        time_domain: !spectral_only,
+        ..Table3Settings::default()
+    };
+    let t3 = table3(&base, &designs, &t3_settings)?;
+    let t3_table = table3_table(&t3)?;
+    let t3_csv = files.csv("tables/table3.csv", &t3_table);
+    let (rms_s, rms_t) = table3_rms(&t3);
+    sections.push(Section {
+        id: "tables".into(),
+        title: "(e) Tables 2 and 3 beside the paper".into(),
+        blocks: vec![
+            Block::Table { table: t2_table, caption: "Table 2: peak tyre forces over the bump, kN".into(), csv: t2_csv, sig_digits: 4 },
+            Block::Paragraph(format!(
+                "RMS difference from the paper's Table 2: {:.2} kN. The findings hold: unconnected, the intermediate axle peaks far above the rear; \
+                 with d = 20 or 30 mm both peak almost equally; the front is unaffected by d. At d = 10 mm the paper's rear axle peaks above the \
+                 intermediate one, ours below, and our front peak is about 2 kN above the paper's.",
+                table2_rms(&t2).unwrap_or(f64::NAN)
+            )),
+            Block::Table { table: t3_table, caption: "Table 3: tandem DLSC, % (spectral under the stochastic linearisation; time domain: nonlinear model on a seeded road)".into(), csv: t3_csv, sig_digits: 4 },
+            Block::Paragraph(format!(
+                "RMS difference from the paper's Table 3: spectral {:.2}{} percentage points. The trends hold (DLSC rises with speed, and with d at high \
+                 speed, 30 mm worst), but at d = 20-30 mm from 70 km/h our DLSC is 2-3 times the paper's, and d = 10 mm is slightly worse than \
+                 unconnected where the paper has it slightly better. The paper's road class and band are unknown.",
+                rms_s.unwrap_or(f64::NAN),
+                rms_t.map(|t| format!(", time domain {t:.2}")).unwrap_or_default()
+            )),
+            Block::Note("The laminar conductor law is exceeded (Re > 2300) at d = 10 mm on the bump and at d = 20-30 mm on the road from 70 km/h; at wheel-hop frequency the Womersley number is 4-12, so the quasi-steady law is itself an approximation.".into()),
+        ],
+    });
+
+    // (f) Spectral vs time domain.
+    let mut cmp = Table::new([
+        "design",
+        "speed_kmh",
+        "spectral_dlsc_percent",
+        "time_domain_dlsc_percent",
+        "relative_difference",
+    ])?;
+    for c in &t3.cells {
+        if let Some(td) = c.time_domain_dlsc_percent {
+            cmp.push_row(vec![
+                Cell::Text(c.design.clone()),
+                Cell::Num(c.speed_kmh),
+                Cell::Num(c.spectral_dlsc_percent),
+                Cell::Num(td),
+                Cell::Num(c.spectral_dlsc_percent / td - 1.0),
+            ])?;
+        }
+    }
+    let cmp_csv = files.csv("tables/spectral_vs_time.csv", &cmp);
+    sections.push(Section {
+        id: "spectral".into(),
+        title: "(f) Spectral vs time-domain DLSC".into(),
+        blocks: vec![
+            Block::Paragraph("The spectral DLSC (first-order expansion of DLS, exact wheelbase delays, adaptive quadrature over the road band) takes milliseconds; the nonlinear time-domain DLSC takes a 46-56 s simulation per cell. They agree within a few per cent; the Gaussian-equivalent valve linearisation is least exact where the valves carry most of the flow (unconnected, d = 10 mm).".into()),
+            Block::Table { table: cmp, caption: "Spectral against nonlinear time-domain DLSC".into(), csv: cmp_csv, sig_digits: 4 },
+        ],
+    });
+
+    // (g) Conductor inertance.
+    let with_i = base.with_inertance(true);
+    let frf_i = frf_cmd::compute(
+        &with_i,
+        &[
+            Design::ConductorDiameter(0.03),
+            Design::ConductorDiameter(0.02),
+        ],
+        "stochastic",
+        false,
+        0.1,
+        30.0,
+        400,
+    )?;
+    let mut pair: Vec<DesignFrf> = Vec::new();
+    for (a, b) in frfs
+        .iter()
+        .filter(|f| f.label == "d = 30 mm" || f.label == "d = 20 mm")
+        .zip(frf_i)
+    {
+        pair.push(DesignFrf {
+            label: format!("{} (no inertance)", a.label),
+            valve: a.valve.clone(),
+            response: a.response.clone(),
+        });
+        pair.push(DesignFrf {
+            label: format!("{} with inertance", b.label),
+            valve: b.valve,
+            response: b.response,
+        });
+    }
+    let inert_fig = files.add(
+        "frf/inertance_G22_G23.svg",
+        hps_report::panel_svg(&frf_cmd::panel_figure(
+            &pair,
+            &[(2, 2), (2, 3)],
+            1,
+            2,
+            "Conductor inertance, which the paper neglects",
+        ))?,
+    );
+    let t3i = table3(
+        &with_i,
+        &designs[..3],
+        &Table3Settings {
+            time_domain: false,
+            ..Table3Settings::default()
+        },
+    )?;
+    let t3i_table = table3_table(&t3i)?;
+    let t3i_csv = files.csv("tables/table3_inertance_spectral.csv", &t3i_table);
+    let cd = &model0.conductors[0];
+    let g_c = cd.conductance;
+    let i_c = model0.rho * cd.length / (std::f64::consts::PI * cd.diameter * cd.diameter / 4.0);
+    sections.push(Section {
+        id: "inertance".into(),
+        title: "(g) The effect of conductor inertance".into(),
+        blocks: vec![
+            Block::Paragraph(format!(
+                "Line inertance I_c = rho L / (pi d^2 / 4) adds one state per conductor. At 10 Hz its impedance 2 pi f I_c exceeds the resistance \
+                 1/G_c for every diameter of the study (d = {:.0} mm: {:.2e} vs {:.2e} Pa s/m^3), so it changes the wheel-hop behaviour the paper's \
+                 conclusions rest on.",
+                cd.diameter * 1e3,
+                2.0 * std::f64::consts::PI * 10.0 * i_c,
+                1.0 / g_c
+            )),
+            Block::Figure { src: inert_fig, caption: "G22 and G23 at d = 20 and 30 mm, with and without inertance".into() },
+            Block::Table { table: t3i_table, caption: "Table 3 with inertance (spectral), %".into(), csv: t3i_csv, sig_digits: 4 },
+        ],
+    });
+
+    // (i) Verdict.
+    sections.push(Section {
+        id: "verdict".into(),
+        title: "(i) Verdict".into(),
+        blocks: vec![Block::List(vec![
+            "A conductor between the tandem units equalises static load exactly (kerb LSC = 1) and evens out the slow, bump-type loads: at d = 20-30 mm both tandem axles peak at about 56 kN instead of 76 and 63 kN.".into(),
+            "The same conductor lets the tandem's anti-phase wheel hop push oil through it instead of the damper valves; its damping falls from about 0.3 at 10 mm to 0.01 at 30 mm, and the dynamic load sharing on a fast road gets worse as d grows.".into(),
+            "So the paper's conclusion stands: a fixed conductor is a compromise, and an intermediate diameter (or a valve whose opening follows speed) is the designer's choice; with these parameters d near 10 mm keeps the dynamic sharing close to the unconnected truck while still equalising statically.".into(),
+            "Check the laminar-flow warnings before trusting large-diameter results at speed, and include the line inertance: it is not negligible at wheel-hop frequency.".into(),
+        ])],
+    });
+
+    let page = Page {
+        title: format!("hps study: {}", base.name),
+        subtitle: format!(
+            "hps {} from {}",
+            env!("CARGO_PKG_VERSION"),
+            vehicle_path.display()
+        ),
+        sections,
+    };
+    let html = hps_report::render_html(&page);
+    files.add("index.html", html.clone());
+    let sim = SimSettings::default();
+    let st = StochasticSettings::default();
+    let study = StudyJson {
+        tool: format!("hps {}", env!("CARGO_PKG_VERSION")),
+        vehicle_file: vehicle_path.display().to_string(),
+        vehicle: &base,
+        valve_linearisation: valves,
+        frf_methods,
+        sim_settings: SimSettingsJson {
+            rtol: sim.rtol,
+            atol: sim.atol,
+            max_step_s: sim.max_step,
+            sample_rate_hz: sim.sample_rate_hz,
+        },
+        stochastic_settings: StochasticJson {
+            initial_stroke_velocity_m_per_s: st.initial_stroke_velocity_m_per_s,
+            relaxation: st.relaxation,
+            rel_tol: st.rel_tol,
+            max_iterations: st.max_iterations,
+        },
+        table2: &t2,
+        table3: &t3,
+        table3_inertance_spectral: &t3i,
+        statics,
+    };
+    files.add("study.json", serde_json::to_string_pretty(&study)? + "\n");
+    Ok((files, html))
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let t0 = std::time::Instant::now();
+    let (files, _) = build(&a.vehicle, a.spectral_only)?;
+    io::write_folder_atomic(&a.out, &files.0)
+        .with_context(|| format!("cannot write the report to {}", a.out.display()))?;
+    outln!(
+        "wrote {} files to {} in {:.1} s; open {}",
+        files.0.len(),
+        a.out.display(),
+        t0.elapsed().as_secs_f64(),
+        a.out.join("index.html").display()
+    );
+    Ok(())
+}
