@@ -79,7 +79,8 @@ fn random_systems(c: &mut Criterion) {
 /// The paper's truck (fixture, d = 20 mm, 11 states), harmonic valve
 /// linearisation at 0.05 m/s: the model the CLI sweeps.
 fn paper_model() -> hps_lti::StateSpace {
-    let v = hps_model::Vehicle::from_json_str(include_str!("../../../fixtures/saglam2016.json")).unwrap();
+    let v = hps_model::Vehicle::from_json_str(include_str!("../../../fixtures/saglam2016.json"))
+        .unwrap();
     let m = hps_model::Model::new(&v).unwrap();
     let valve = hps_linear::ValveLinearisation::harmonic_stroke_velocity(&m, 0.05);
     hps_linear::linearise(&m, &valve, hps_linear::OutputSet::tyre_forces_only())

@@ -62,6 +62,14 @@ fn sweep_equals_a_dense_solve_and_is_reciprocal() {
         let (_, ss) = model_for(d);
         let grid = FrequencyGrid::auto(&ss, 0.05, 40.0, 200).unwrap();
         let r = sweep(&ss, &grid).unwrap();
+        // The fast path must hold for the paper's truck: the connected
+        // tandem's vanishing DC gain must not push it to the dense fallback.
+        assert_ne!(
+            r.method(),
+            hps_frf::FrfMethod::Dense,
+            "{d:?}: {:?}",
+            r.verification()
+        );
         for (k, &w) in grid.omega().iter().enumerate() {
             let g = dense(&ss, w);
             let norm = (0..3)
