@@ -54,14 +54,8 @@ fn tridem() -> Vehicle {
 /// below 1e-6 while rounding (relative 1e-16 of the static forces) stays
 /// far below too.
 fn fd_step(model: &Model) -> impl Fn(usize) -> f64 + '_ {
-    let lay = &model.layout;
     let area = model.units[0].area;
-    move |j| {
-        let nm = lay.n_mech();
-        let nq = lay.n_coords();
-        let is_volume = (j >= nm && j < nq) || j >= nq + nm;
-        1e-10 * if is_volume { area } else { 1.0 }
-    }
+    move |j| 1e-10 * if model.layout.is_volume(j) { area } else { 1.0 }
 }
 
 /// Largest entry-wise error of `fd` against `an`, relative to the largest

@@ -147,6 +147,12 @@ impl StateLayout {
     pub fn velocity_of_mech(&self, k: usize) -> usize {
         self.n_coords() + k
     }
+    /// True for a state measured in oil volume (m³) or flow (m³/s): the
+    /// conductor volumes and flow states, whose natural scale is A_p times
+    /// that of the mechanical states (used for tolerances and steps).
+    pub fn is_volume(&self, i: usize) -> bool {
+        (i >= self.n_mech() && i < self.n_coords()) || i >= self.n_coords() + self.n_mech()
+    }
     pub fn flow(&self, conductor: usize) -> Option<usize> {
         self.flow_states
             .iter()

@@ -39,8 +39,8 @@ mod subproblem;
 pub use error::OptimError;
 pub use grid::{grid_search, GridSearch};
 pub use pareto::{
-    knee, pareto_front, DropReason, DroppedPoint, Knee, ParetoFront, ParetoMethod, ParetoPoint,
-    ANCHOR_WEIGHT, DOMINANCE_TOL,
+    classify_front, knee, pareto_front, DropReason, DroppedPoint, Knee, ParetoFront, ParetoMethod,
+    ParetoPoint, ANCHOR_WEIGHT, DOMINANCE_TOL,
 };
 pub use problem::{BiObjectiveProblem, Bounds, Problem, ScalarFn, VectorFn};
 pub use scp::{solve, IterationRecord, ScpStatus, Solution};

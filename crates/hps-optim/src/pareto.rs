@@ -300,6 +300,45 @@ pub fn pareto_front(
     })
 }
 
+/// Classifies candidate points of a two-objective minimisation: `None` for
+/// a point on the front, else why not. `f[i]` are the objectives of point
+/// `i`, `feasible[i]` whether it may be on the front, `index[i]` the label
+/// reported in [`DropReason`], and `tol(i, j)` the tolerances below which the
+/// objectives of points `i` and `j` count as equal. A point is dominated when
+/// another feasible point is no worse in both objectives (within `tol`) and
+/// better in one; of equal points the first is kept.
+pub fn classify_front(
+    f: &[[f64; 2]],
+    feasible: &[bool],
+    index: &[usize],
+    tol: impl Fn(usize, usize) -> [f64; 2],
+) -> Vec<Option<DropReason>> {
+    let mut reasons: Vec<Option<DropReason>> = vec![None; f.len()];
+    for i in 0..f.len() {
+        if !feasible[i] {
+            reasons[i] = Some(DropReason::Infeasible);
+            continue;
+        }
+        for j in 0..f.len() {
+            if j == i || !feasible[j] {
+                continue;
+            }
+            let [t1, t2] = tol(i, j);
+            let no_worse = f[j][0] <= f[i][0] + t1 && f[j][1] <= f[i][1] + t2;
+            let better = f[j][0] < f[i][0] - t1 || f[j][1] < f[i][1] - t2;
+            if no_worse && better {
+                reasons[i] = Some(DropReason::Dominated { by: index[j] });
+                break;
+            }
+            if no_worse && j < i && reasons[j].is_none() {
+                reasons[i] = Some(DropReason::Duplicate { of: index[j] });
+                break;
+            }
+        }
+    }
+    reasons
+}
+
 /// Splits points into the sorted non-dominated feasible front and the rest.
 fn filter_front(
     all: Vec<ParetoPoint>,
@@ -316,30 +355,15 @@ fn filter_front(
                 ScpStatus::Infeasible | ScpStatus::EvaluationFailed
             )
     };
-    let mut reasons: Vec<Option<DropReason>> = vec![None; all.len()];
-    for (i, p) in all.iter().enumerate() {
-        if !feasible(p) {
-            reasons[i] = Some(DropReason::Infeasible);
-            continue;
-        }
-        for (jq, q) in all.iter().enumerate() {
-            if jq == i || !feasible(q) {
-                continue;
-            }
-            let t1 = tol(ranges[0], p.f1, q.f1);
-            let t2 = tol(ranges[1], p.f2, q.f2);
-            let no_worse = q.f1 <= p.f1 + t1 && q.f2 <= p.f2 + t2;
-            let better = q.f1 < p.f1 - t1 || q.f2 < p.f2 - t2;
-            if no_worse && better {
-                reasons[i] = Some(DropReason::Dominated { by: q.index });
-                break;
-            }
-            if no_worse && jq < i && reasons[jq].is_none() {
-                reasons[i] = Some(DropReason::Duplicate { of: q.index });
-                break;
-            }
-        }
-    }
+    let f: Vec<[f64; 2]> = all.iter().map(|p| [p.f1, p.f2]).collect();
+    let ok: Vec<bool> = all.iter().map(feasible).collect();
+    let index: Vec<usize> = all.iter().map(|p| p.index).collect();
+    let reasons = classify_front(&f, &ok, &index, |i, j| {
+        [
+            tol(ranges[0], f[i][0], f[j][0]),
+            tol(ranges[1], f[i][1], f[j][1]),
+        ]
+    });
     let mut points = Vec::new();
     let mut dropped = Vec::new();
     for (p, r) in all.into_iter().zip(reasons) {

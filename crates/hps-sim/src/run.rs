@@ -357,6 +357,20 @@ impl<R: RoadProfile> Observer for Recorder<'_, R> {
     }
 }
 
+/// Absolute tolerance per state: `atol` for the mechanical states (m, rad,
+/// m/s, rad/s) and `atol` times the smallest piston area for the oil volume
+/// and flow states, so every state is controlled on its natural scale.
+pub fn state_atol(model: &Model, atol: f64) -> Vec<f64> {
+    let area = model
+        .units
+        .iter()
+        .map(|u| u.area)
+        .fold(f64::INFINITY, f64::min);
+    (0..model.n_states())
+        .map(|i| atol * if model.layout.is_volume(i) { area } else { 1.0 })
+        .collect()
+}
+
 /// Runs the model from its static equilibrium at t = 0 to `t_end` (s) over
 /// the given road, sampling at `settings.sample_rate_hz` from t = 0.
 /// `progress` receives the fraction done (for a progress bar; pass `&mut |_| {}`).
@@ -395,19 +409,7 @@ pub fn simulate<R: RoadProfile>(
         });
     }
     let n = model.n_states();
-    let lay = &model.layout;
-    let area = model
-        .units
-        .iter()
-        .map(|u| u.area)
-        .fold(f64::INFINITY, f64::min);
-    let atol: Vec<f64> = (0..n)
-        .map(|i| {
-            let volume =
-                (i >= lay.n_mech() && i < lay.n_coords()) || i >= lay.n_coords() + lay.n_mech();
-            settings.atol * if volume { area } else { 1.0 }
-        })
-        .collect();
+    let atol = state_atol(model, settings.atol);
     let ode = Settings {
         rtol: Tolerance::Scalar(settings.rtol),
         atol: Tolerance::PerComponent(atol),

@@ -9,7 +9,10 @@
 //!   `H_i(f) = Σ_j G_ij(j2πf) e^{−j2πf τ_j}` and the ISO 8608 PSD;
 //! - [`time_domain_load_sharing`]: the same metrics from a seeded road,
 //!   nonlinear (`hps-sim`) or linear (integrated here);
-//! - [`table2`], [`table3`]: the paper's designs and speeds in parallel.
+//! - [`table2`], [`table3`]: the paper's designs and speeds in parallel;
+//! - [`optimise_weighted`], [`pareto`], [`semi_active_schedule`]: sizing the
+//!   conductor (and optionally valve area and gas volume) for the trade-off
+//!   of static against dynamic load sharing, with hps-optim's SCP solver.
 //!
 //! Everything is SI inside; km/h, kN, kPa and % appear only in fields whose
 //! names say so. The crate does no IO: results are plain `serde::Serialize`
@@ -19,6 +22,7 @@ mod design;
 mod error;
 mod response;
 mod road;
+mod sizing;
 mod spectral;
 mod stochastic;
 mod tables;
@@ -27,6 +31,13 @@ mod time_domain;
 pub use design::Design;
 pub use error::StudyError;
 pub use road::{RoadSpectrum, RoadSummary};
+pub use sizing::{
+    optimise_weighted, pareto, semi_active_schedule, sizing_measures, BumpMeasures,
+    ConstraintValue, DynamicMeasure, FrontDrop, FrontPoint, Normalisation, Schedule, ScheduleRow,
+    ScheduleSettings, SizingBounds, SizingError, SizingFront, SizingMeasures, SizingSettings,
+    StaticMeasure, WeightedOptimum, DIAMETER_SCALE_M, GAS_VOLUME_SCALE_M3, NORMALISATION_FLOOR,
+    SIZING_ANCHOR_WEIGHT, VALVE_AREA_SCALE_M2,
+};
 pub use spectral::{
     spectral_load_sharing, SpectralAxle, SpectralGroup, SpectralLoadSharing, ValveChoice,
 };

@@ -347,20 +347,7 @@ fn linear_run<R: RoadProfile>(
     let (c, d, e) = (ss.c(), ss.d(), ss.e());
     let na = model.axles.len();
     let dim = ss.n_states();
-    let lay = &model.layout;
-    let area = model
-        .units
-        .iter()
-        .map(|u| u.area)
-        .fold(f64::INFINITY, f64::min);
-    // Same state order as the nonlinear model: oil volumes and flows get atol × A_p.
-    let atol: Vec<f64> = (0..dim)
-        .map(|i| {
-            let volume =
-                (i >= lay.n_mech() && i < lay.n_coords()) || i >= lay.n_coords() + lay.n_mech();
-            1e-10 * if volume { area } else { 1.0 }
-        })
-        .collect();
+    let atol = hps_sim::state_atol(model, 1e-10);
     let settings = Settings {
         rtol: Tolerance::Scalar(1e-7),
         atol: Tolerance::PerComponent(atol),

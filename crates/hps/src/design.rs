@@ -56,3 +56,19 @@ pub fn parse_designs(s: &str) -> Result<Vec<Design>> {
         })
         .collect()
 }
+
+/// Parses a `--speeds-kmh` list: positive speeds in km/h, comma separated.
+pub fn parse_speeds_kmh(s: &str) -> Result<Vec<f64>> {
+    s.split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+        })
+        .collect::<Option<Vec<f64>>>()
+        .filter(|v| !v.is_empty())
+        .ok_or_else(|| {
+            anyhow::anyhow!("--speeds-kmh `{s}`: expected positive speeds in km/h, comma separated")
+        })
+}

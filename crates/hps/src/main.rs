@@ -6,6 +6,7 @@ mod design;
 mod frf_cmd;
 mod io;
 mod linearise_cmd;
+mod optimise_cmd;
 mod out;
 mod report_cmd;
 mod simulate_cmd;
@@ -27,6 +28,8 @@ enum Command {
     Linearise(linearise_cmd::Args),
     /// Frequency responses G11…G33 of several designs: SVGs and CSV.
     Frf(frf_cmd::Args),
+    /// Conductor sizing on clarabel: weighted optimum, Pareto front, semi-active schedule.
+    Optimise(optimise_cmd::Args),
     /// The whole study as a folder with index.html, SVGs, CSVs and study.json.
     Report(report_cmd::Args),
     /// The paper's Table 2: peak tyre forces over the 5 km/h bump.
@@ -46,6 +49,7 @@ fn main() {
         Command::Frf(a) => frf_cmd::run(a),
         Command::Table2(a) => tables_cmd::run2(a),
         Command::Report(a) => report_cmd::run(a),
+        Command::Optimise(a) => optimise_cmd::run(a),
         Command::Table3(a) => tables_cmd::run3(a),
     };
     if let Err(err) = result {

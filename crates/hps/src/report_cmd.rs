@@ -62,6 +62,14 @@ struct StudyJson<'a> {
     table3: &'a hps_study::Table3,
     table3_inertance_spectral: &'a hps_study::Table3,
     statics: Vec<StaticsJson>,
+    optimiser: OptimiserJson<'a>,
+}
+
+#[derive(Serialize)]
+struct OptimiserJson<'a> {
+    weighted: &'a hps_study::WeightedOptimum,
+    front: &'a hps_study::SizingFront,
+    schedule: &'a hps_study::Schedule,
 }
 
 #[derive(Serialize)]
@@ -535,15 +543,83 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
         ],
     });
 
+    // (h) The optimiser.
+    let sizing = hps_study::SizingSettings::default();
+    let weighted = hps_study::optimise_weighted(&base, &sizing, 0.5)?;
+    let front = hps_study::pareto(&base, &sizing, 21)?;
+    let schedule = hps_study::semi_active_schedule(&base, &sizing)?;
+    let front_svg = files.add(
+        "optimise/pareto.svg",
+        hps_report::xy_svg(&crate::optimise_cmd::front_figure(&front))?,
+    );
+    let front_t = crate::optimise_cmd::front_table(&front)?;
+    let front_csv = files.csv("tables/pareto.csv", &front_t);
+    let sched_t = crate::optimise_cmd::schedule_table(&schedule)?;
+    let sched_csv = files.csv("tables/schedule.csv", &sched_t);
+    let mut paper_t = Table::new([
+        "design",
+        "static_imbalance_percent",
+        "dynamic_dlsc_percent",
+        "bump_constraints_met",
+    ])?;
+    for m in &front.paper_designs {
+        paper_t.push_row(vec![
+            Cell::Text(m.label.clone()),
+            Cell::Num(m.static_measure * 100.0),
+            Cell::Num(m.dynamic_percent),
+            Cell::Text(if m.max_violation <= 1e-6 {
+                "yes".into()
+            } else {
+                "no (Re > 2300)".into()
+            }),
+        ])?;
+    }
+    let paper_csv = files.csv("tables/paper_designs_measures.csv", &paper_t);
+    let chosen_mm = weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3;
+    sections.push(Section {
+        id: "optimiser".into(),
+        title: "(h) Sizing the conductor: optimiser, Pareto front, semi-active schedule".into(),
+        blocks: vec![
+            Block::Paragraph(format!(
+                "Static measure: the tandem's peak-force imbalance over the 5 km/h bump (the kerb LSC is exactly 1 for every connected \
+                 diameter, so it cannot trade off). Dynamic measure: the mean spectral tandem DLSC at 60-90 km/h on the class-A road, \
+                 stochastic valve linearisation at each speed. Constraint: conductor Re <= 2300 on the bump (the laminar law's range). \
+                 Solver: sequential convex programming on clarabel (finite-difference gradients, damped BFGS, second-order-cone trust region). \
+                 For equal weights the chosen diameter is {chosen_mm:.2} mm (static {:.2} %, DLSC {:.2} %, status {:?}).",
+                weighted.measures.static_measure * 100.0,
+                weighted.measures.dynamic_percent,
+                weighted.status
+            )),
+            Block::Figure { src: front_svg, caption: "Pareto front of static against dynamic load sharing, with the paper's designs on the same axes".into() },
+            Block::Table { table: front_t, caption: "The front".into(), csv: front_csv, sig_digits: 4 },
+            Block::Table { table: paper_t, caption: "The paper's designs on the same measures".into(), csv: paper_csv, sig_digits: 4 },
+            Block::Note("With these parameters the DLSC rises with d at every speed, and the unconnected truck shares dynamically best of all; the bump's Reynolds number peaks near 11 mm, so Re <= 2300 leaves two feasible intervals and the compromise sits on the Reynolds boundary near 19 mm. The paper's 10 mm design breaks the laminar limit on the bump.".into()),
+            Block::Table { table: sched_t, caption: format!(
+                "Semi-active schedule (the paper's closing suggestion): diameter per speed, valve fully open on the bump; best fixed diameter {:.2} mm. Mean DLSC {:.2} % against {:.2} %.",
+                schedule.best_fixed_diameter_m * 1e3, schedule.mean_dlsc_percent, schedule.best_fixed_mean_dlsc_percent
+            ), csv: sched_csv, sig_digits: 4 },
+        ],
+    });
+
     // (i) Verdict.
     sections.push(Section {
         id: "verdict".into(),
         title: "(i) Verdict".into(),
         blocks: vec![Block::List(vec![
-            "A conductor between the tandem units equalises static load exactly (kerb LSC = 1) and evens out the slow, bump-type loads: at d = 20-30 mm both tandem axles peak at about 56 kN instead of 76 and 63 kN.".into(),
-            "The same conductor lets the tandem's anti-phase wheel hop push oil through it instead of the damper valves; its damping falls from about 0.3 at 10 mm to 0.01 at 30 mm, and the dynamic load sharing on a fast road gets worse as d grows.".into(),
-            "So the paper's conclusion stands: a fixed conductor is a compromise, and an intermediate diameter (or a valve whose opening follows speed) is the designer's choice; with these parameters d near 10 mm keeps the dynamic sharing close to the unconnected truck while still equalising statically.".into(),
-            "Check the laminar-flow warnings before trusting large-diameter results at speed, and include the line inertance: it is not negligible at wheel-hop frequency.".into(),
+            "A conductor between the tandem units equalises static load exactly (kerb LSC = 1) and evens out slow, bump-type loads: at d = 20-30 mm both tandem axles peak at about 56 kN instead of 76 and 63 kN unconnected.".into(),
+            "The same conductor lets the tandem's anti-phase wheel hop push oil through it instead of through the damper valves: that mode's damping falls from about 0.3 at 10 mm to 0.01 at 30 mm, and the dynamic load sharing at speed gets worse as d grows. With these parameters no fixed conductor beats the unconnected truck dynamically.".into(),
+            format!(
+                "For a fixed conductor the designer's choice is about {chosen_mm:.0} mm: the smallest diameter that keeps the bump flow laminar (Re <= 2300) and the bump peaks equal within {:.1} %. The paper's 10 mm shares the bump loads poorly ({:.0} % imbalance) and breaks the laminar limit.",
+                weighted.measures.static_measure * 100.0,
+                front.paper_designs.iter().find(|m| m.label == "d = 10 mm").map_or(f64::NAN, |m| m.static_measure * 100.0)
+            ),
+            format!(
+                "The paper's closing suggestion pays: a valve that opens fully on the bump and closes to {:.0} mm at 60-90 km/h lowers the mean DLSC from {:.2} % (best fixed diameter) to {:.2} %, with the static sharing of the open valve.",
+                schedule.rows.first().map_or(f64::NAN, |r| r.diameter_m * 1e3),
+                schedule.best_fixed_mean_dlsc_percent,
+                schedule.mean_dlsc_percent
+            ),
+            "Before trusting large-diameter results at speed, heed the laminar-flow warnings, and include the line inertance: it is not negligible at wheel-hop frequency.".into(),
         ])],
     });
 
@@ -582,6 +658,11 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
         table3: &t3,
         table3_inertance_spectral: &t3i,
         statics,
+        optimiser: OptimiserJson {
+            weighted: &weighted,
+            front: &front,
+            schedule: &schedule,
+        },
     };
     files.add("study.json", serde_json::to_string_pretty(&study)? + "\n");
     Ok((files, html))

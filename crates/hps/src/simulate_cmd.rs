@@ -144,17 +144,19 @@ pub fn run_with_progress<R: RoadProfile>(
     Ok(r)
 }
 
+/// The vehicle with its design flags, its model, the run settings and the speed.
+fn prepare(c: &Common, speed_kmh: f64) -> Result<(hps_model::Vehicle, Model, SimSettings, Speed)> {
+    let vehicle = c.design.apply(&io::read_vehicle(&c.vehicle)?)?;
+    let model = Model::new(&vehicle)?;
+    let s = settings(c)?;
+    let speed = Speed::from_kmh(speed_kmh).with_context(|| format!("--speed-kmh = {speed_kmh}"))?;
+    Ok((vehicle, model, s, speed))
+}
+
 pub fn run(which: Which) -> Result<()> {
     match which {
         Which::Bump(a) => {
-            let vehicle = a
-                .common
-                .design
-                .apply(&io::read_vehicle(&a.common.vehicle)?)?;
-            let model = Model::new(&vehicle)?;
-            let s = settings(&a.common)?;
-            let speed = Speed::from_kmh(a.speed_kmh)
-                .with_context(|| format!("--speed-kmh = {}", a.speed_kmh))?;
+            let (vehicle, model, s, speed) = prepare(&a.common, a.speed_kmh)?;
             let bump = SpeedBump::new(a.height_m, a.length_m).context("--height-m / --length-m")?;
             let (inputs, t_end) = bump_protocol(&model, bump, speed, 0.5, 4.0)?;
             let result = run_with_progress(&model, &inputs, t_end, &s)?;
@@ -187,14 +189,7 @@ pub fn run(which: Which) -> Result<()> {
             )
         }
         Which::Road(a) => {
-            let vehicle = a
-                .common
-                .design
-                .apply(&io::read_vehicle(&a.common.vehicle)?)?;
-            let model = Model::new(&vehicle)?;
-            let s = settings(&a.common)?;
-            let speed = Speed::from_kmh(a.speed_kmh)
-                .with_context(|| format!("--speed-kmh = {}", a.speed_kmh))?;
+            let (vehicle, model, s, speed) = prepare(&a.common, a.speed_kmh)?;
             let positions: Vec<f64> = model.axles.iter().map(|x| x.x).collect();
             if let Some(path) = &a.profile_csv {
                 let text = std::fs::read_to_string(path)

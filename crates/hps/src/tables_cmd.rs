@@ -202,20 +202,7 @@ pub fn table3_settings(
     distance_m: f64,
     spectral_only: bool,
 ) -> Result<Table3Settings> {
-    let speeds_kmh: Vec<f64> = speeds
-        .split(',')
-        .map(|s| {
-            s.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite() && *v > 0.0)
-        })
-        .collect::<Option<Vec<f64>>>()
-        .ok_or_else(|| {
-            anyhow::anyhow!(
-                "--speeds-kmh `{speeds}`: expected positive speeds in km/h, comma separated"
-            )
-        })?;
+    let speeds_kmh = crate::design::parse_speeds_kmh(speeds)?;
     if !(distance_m.is_finite() && distance_m > 0.0) {
         bail!("--distance-m = {distance_m}: expected a positive length in m");
     }

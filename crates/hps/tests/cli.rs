@@ -130,6 +130,13 @@ fn bad_flags_fail_with_the_value_and_unit() {
             "cannot read road profile",
         ),
         (vec!["frf", &f, "--designs", "unconnected,banana"], "banana"),
+        (vec!["optimise", &f, "--weight", "1.5"], "--weight = 1.5"),
+        (vec!["optimise", &f, "--bounds-mm", "40,5"], "--bounds-mm"),
+        (vec!["optimise", &f, "--pareto", "1"], "--pareto = 1"),
+        (
+            vec!["table3", &f, "--speeds-kmh", "60,fast"],
+            "--speeds-kmh",
+        ),
         (
             vec!["frf", &f, "--from-hz", "10", "--to-hz", "1"],
             "--from-hz",
@@ -160,10 +167,12 @@ fn linearise_json_has_named_matrices_that_python_control_can_read() {
     assert_eq!(ss["B"][0].as_array().unwrap().len(), 3);
     assert_eq!(ss["outputs"][1]["name"], "F_t_M");
     assert_eq!(ss["outputs"][1]["unit"], "N");
+    // MODEL.md §3.4: modes default to the stochastic linearisation at the
+    // vehicle's reference road, and say so.
     assert!(v["valve_linearisation"]
         .as_str()
         .unwrap()
-        .starts_with("harmonic"));
+        .starts_with("stochastic at ISO 8608 class A"));
     // The static strut loads in the operating point equal (axle load − unsprung) g.
     let f0 = v["operating_point"]["units"][1]["static_strut_force_n"]
         .as_f64()

@@ -34,8 +34,9 @@ fn at(d_mm: Option<f64>, f_hz: &[f64]) -> FrequencyResponse {
     sweep(&ss, &FrequencyGrid::from_hz(f_hz.to_vec()).unwrap()).unwrap()
 }
 
-/// Reference: (jωI − A)⁻¹ B by a dense complex LU, then C X + D.
-fn dense(ss: &StateSpace, omega: f64) -> Mat<c64> {
+/// Reference: (jωI − A)⁻¹ B by a dense complex LU, then C X + D; also the
+/// uncancelled size ‖C‖_F ‖X‖_F + ‖D + jωE‖_F of the result.
+fn dense(ss: &StateSpace, omega: f64) -> (Mat<c64>, f64) {
     let n = ss.n_states();
     let a = Mat::<c64>::from_fn(n, n, |i, j| {
         let d = if i == j {
@@ -47,13 +48,26 @@ fn dense(ss: &StateSpace, omega: f64) -> Mat<c64> {
     });
     let b = Mat::<c64>::from_fn(n, ss.n_inputs(), |i, j| c64::new(ss.b()[(i, j)], 0.0));
     let x = a.partial_piv_lu().solve(&b);
-    Mat::<c64>::from_fn(ss.n_outputs(), ss.n_inputs(), |i, j| {
+    let fro = |m: &Mat<c64>| {
+        (0..m.nrows())
+            .flat_map(|i| (0..m.ncols()).map(move |j| (i, j)))
+            .map(|(i, j)| m[(i, j)].norm_sqr())
+            .sum::<f64>()
+            .sqrt()
+    };
+    let c = Mat::<c64>::from_fn(ss.n_outputs(), n, |i, j| c64::new(ss.c()[(i, j)], 0.0));
+    let de = Mat::<c64>::from_fn(ss.n_outputs(), ss.n_inputs(), |i, j| {
+        c64::new(ss.d()[(i, j)], ss.e()[(i, j)] * omega)
+    });
+    let scale = fro(&c) * fro(&x) + fro(&de);
+    let g = Mat::<c64>::from_fn(ss.n_outputs(), ss.n_inputs(), |i, j| {
         let mut s = c64::new(ss.d()[(i, j)], ss.e()[(i, j)] * omega);
         for k in 0..n {
             s += c64::new(ss.c()[(i, k)], 0.0) * x[(k, j)];
         }
         s
-    })
+    });
+    (g, scale)
 }
 
 #[test]
@@ -71,11 +85,17 @@ fn sweep_equals_a_dense_solve_and_is_reciprocal() {
             r.verification()
         );
         for (k, &w) in grid.omega().iter().enumerate() {
-            let g = dense(&ss, w);
+            // Relative to the uncancelled size ‖C‖‖X‖ + ‖D‖: the connected
+            // tandem's tyre-force FRF vanishes at DC, so at 0.05 Hz |G| is about
+            // 1e-3 of its parts, and no method (the dense reference included,
+            // whose error is about κ ε ‖C‖‖X‖) is accurate relative to |G|
+            // alone there. Away from that cancellation the two measures agree.
+            let (g, scale) = dense(&ss, w);
             let norm = (0..3)
                 .flat_map(|i| (0..3).map(move |j| (i, j)))
                 .map(|(i, j)| g[(i, j)].norm())
-                .fold(0.0, f64::max);
+                .fold(0.0, f64::max)
+                .max(scale);
             for i in 0..3 {
                 for j in 0..3 {
                     let got = r.get(i, j)[k];

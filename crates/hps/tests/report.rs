@@ -72,7 +72,9 @@ fn report_is_complete_repeatable_and_matches_the_committed_one() {
             "index.html references {r}, which is missing"
         );
     }
-    for section in ["(a)", "(b)", "(c)", "(d)", "(e)", "(f)", "(g)", "(i)"] {
+    for section in [
+        "(a)", "(b)", "(c)", "(d)", "(e)", "(f)", "(g)", "(h)", "(i)",
+    ] {
         assert!(html.contains(section), "section {section} missing");
     }
     // Same inputs, byte-identical CSV and JSON.
@@ -105,6 +107,11 @@ fn report_is_complete_repeatable_and_matches_the_committed_one() {
         ("tables/table2.csv", 1e-5),
         ("tables/table3.csv", 1e-5),
         ("tables/table3_inertance_spectral.csv", 1e-9),
+        // The optimiser stops within its own tolerances (1 µm of diameter,
+        // 1e-7 of the objective), on measures that contain the bump run.
+        ("tables/pareto.csv", 1e-4),
+        ("tables/schedule.csv", 1e-4),
+        ("tables/paper_designs_measures.csv", 1e-5),
     ] {
         assert_tables_agree(&committed.join(t), &a.join(t), rel);
     }

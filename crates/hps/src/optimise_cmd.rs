@@ -1,0 +1,335 @@
+//! `hps optimise`: conductor sizing on clarabel (sequential convex
+//! programming): a weighted compromise, the Pareto front of static against
+//! dynamic load sharing, and the semi-active valve schedule.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Result};
+use hps_report::{Axis, Cell, Highlight, Mark, Series, Table, XyFigure, XySeries};
+use hps_study::{
+    optimise_weighted, pareto, semi_active_schedule, DynamicMeasure, Schedule, SizingFront,
+    SizingMeasures, SizingSettings,
+};
+use serde::Serialize;
+
+use crate::io;
+use crate::out::outln;
+use crate::simulate_cmd::{parse_band, parse_class};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Vehicle file (JSON).
+    pub vehicle: PathBuf,
+    /// Weight on the static measure, 0…1 (the rest on the dynamic one).
+    #[arg(long, conflicts_with = "pareto")]
+    pub weight: Option<f64>,
+    /// Compute the Pareto front with this many points instead.
+    #[arg(long)]
+    pub pareto: Option<usize>,
+    /// Also compute the semi-active schedule (diameter per speed).
+    #[arg(long)]
+    pub schedule: bool,
+    /// Speeds of the dynamic measure, km/h.
+    #[arg(long, default_value = "60,70,80,90", value_name = "LIST")]
+    pub speeds_kmh: String,
+    /// ISO 8608 class of the road.
+    #[arg(long, default_value = "A")]
+    pub class: String,
+    /// Spatial band n_min,n_max, cycles/m.
+    #[arg(long = "band", default_value = "0.01,0.5", value_name = "NMIN,NMAX")]
+    pub band_cycles_per_m: String,
+    /// Conductor diameter bounds lo,hi, mm.
+    #[arg(long, default_value = "5,40", value_name = "LO,HI")]
+    pub bounds_mm: String,
+    /// Minimise the worst DLSC over the speeds (minimax) instead of the mean.
+    #[arg(long)]
+    pub worst: bool,
+    /// Drop the constraint Re <= 2300 on the bump.
+    #[arg(long)]
+    pub no_reynolds_limit: bool,
+    /// Output folder for the SVG and CSV.
+    #[arg(long, default_value = "out/optimise")]
+    pub out: PathBuf,
+    /// Print the results as JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn pair(s: &str, what: &str, unit: &str) -> Result<[f64; 2]> {
+    let v: Vec<f64> = s
+        .split(',')
+        .filter_map(|t| t.trim().parse::<f64>().ok())
+        .collect();
+    if v.len() != 2
+        || s.split(',').count() != 2
+        || !(v[0].is_finite() && v[1].is_finite() && v[0] > 0.0 && v[0] < v[1])
+    {
+        bail!("{what} `{s}`: expected lo,hi with 0 < lo < hi, in {unit}");
+    }
+    Ok([v[0], v[1]])
+}
+
+/// Settings from the flags.
+pub fn settings(
+    class: &str,
+    band: &str,
+    speeds: &str,
+    bounds_mm: &str,
+    worst: bool,
+    reynolds: bool,
+) -> Result<SizingSettings> {
+    let speeds_kmh = crate::design::parse_speeds_kmh(speeds)?;
+    let [lo, hi] = pair(bounds_mm, "--bounds-mm", "mm")?;
+    let mut s = SizingSettings {
+        road_class: parse_class(class)?,
+        band: parse_band(band)?,
+        speeds_kmh,
+        dynamic_measure: if worst {
+            DynamicMeasure::Worst
+        } else {
+            DynamicMeasure::Mean
+        },
+        ..SizingSettings::default()
+    };
+    s.variables.diameter_m = [lo * 1e-3, hi * 1e-3];
+    if !reynolds {
+        s.max_reynolds = None;
+    }
+    Ok(s)
+}
+
+fn label_of(m: &SizingMeasures) -> String {
+    match m.diameter_m {
+        Some(d) => format!("d = {:.2} mm", d * 1e3),
+        None => "unconnected".into(),
+    }
+}
+
+/// The front with the paper's designs on the same axes.
+pub fn front_figure(f: &SizingFront) -> XyFigure {
+    let x: Vec<f64> = f
+        .points
+        .iter()
+        .map(|p| p.measures.static_measure * 100.0)
+        .collect();
+    let y: Vec<f64> = f
+        .points
+        .iter()
+        .map(|p| p.measures.dynamic_percent)
+        .collect();
+    let mut highlights: Vec<Highlight> = f
+        .paper_designs
+        .iter()
+        .filter(|m| m.static_measure.is_finite() && m.dynamic_percent.is_finite())
+        .map(|m| Highlight {
+            label: format!("paper: {}", m.label),
+            x: m.static_measure * 100.0,
+            y: m.dynamic_percent,
+        })
+        .collect();
+    if let Some(k) = &f.knee {
+        let p = &f.points[k.position];
+        highlights.push(Highlight {
+            label: format!("knee, {}", label_of(&p.measures)),
+            x: p.measures.static_measure * 100.0,
+            y: p.measures.dynamic_percent,
+        });
+    }
+    let grid_x: Vec<f64> = f
+        .grid
+        .iter()
+        .filter(|m| m.static_measure.is_finite())
+        .map(|m| m.static_measure * 100.0)
+        .collect();
+    let grid_y: Vec<f64> = f
+        .grid
+        .iter()
+        .filter(|m| m.static_measure.is_finite())
+        .map(|m| m.dynamic_percent)
+        .collect();
+    XyFigure {
+        caption: "Static against dynamic load sharing over the conductor diameter".into(),
+        x: Axis::linear("Static measure: tandem bump peak imbalance [%]"),
+        y: Axis::linear("Dynamic measure: tandem DLSC [%]"),
+        series: vec![
+            XySeries {
+                series: Series::new("Pareto front (Re <= 2300 on the bump)", x, y),
+                // Points, not a line: the Reynolds limit leaves a gap in d.
+                mark: Mark::Points,
+            },
+            XySeries {
+                series: Series::new("diameter grid (all, feasible or not)", grid_x, grid_y),
+                mark: Mark::Points,
+            },
+        ],
+        highlights,
+    }
+}
+
+pub fn front_table(f: &SizingFront) -> Result<Table> {
+    let mut t = Table::new([
+        "diameter_mm",
+        "static_imbalance_percent",
+        "dynamic_dlsc_percent",
+        "knee",
+        "status",
+    ])?;
+    for (i, p) in f.points.iter().enumerate() {
+        t.push_row(vec![
+            Cell::Num(p.measures.diameter_m.map_or(f64::NAN, |d| d * 1e3)),
+            Cell::Num(p.measures.static_measure * 100.0),
+            Cell::Num(p.measures.dynamic_percent),
+            Cell::Text(if f.knee.as_ref().is_some_and(|k| k.position == i) {
+                "knee".into()
+            } else {
+                String::new()
+            }),
+            Cell::Text(format!("{:?}", p.status)),
+        ])?;
+    }
+    Ok(t)
+}
+
+pub fn schedule_table(s: &Schedule) -> Result<Table> {
+    let mut t = Table::new([
+        "class",
+        "speed_kmh",
+        "scheduled_diameter_mm",
+        "dlsc_percent",
+        "best_fixed_dlsc_percent",
+        "gain_percent_points",
+    ])?;
+    for r in &s.rows {
+        t.push_row(vec![
+            Cell::Text(r.class.clone()),
+            Cell::Num(r.speed_kmh),
+            Cell::Num(r.diameter_m * 1e3),
+            Cell::Num(r.dlsc_percent),
+            Cell::Num(r.best_fixed_dlsc_percent),
+            Cell::Num(r.gain_percent_points),
+        ])?;
+    }
+    Ok(t)
+}
+
+#[derive(Serialize)]
+struct Output {
+    tool: String,
+    weighted: Option<hps_study::WeightedOptimum>,
+    front: Option<SizingFront>,
+    schedule: Option<Schedule>,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let vehicle = io::read_vehicle(&a.vehicle)?;
+    let s = settings(
+        &a.class,
+        &a.band_cycles_per_m,
+        &a.speeds_kmh,
+        &a.bounds_mm,
+        a.worst,
+        !a.no_reynolds_limit,
+    )?;
+    if let Some(w) = a.weight {
+        if !(w.is_finite() && (0.0..=1.0).contains(&w)) {
+            bail!("--weight = {w}: expected a weight between 0 and 1 (dimensionless)");
+        }
+    }
+    if a.pareto.is_some_and(|n| n < 2) {
+        bail!(
+            "--pareto = {}: expected at least 2 points",
+            a.pareto.unwrap_or(0)
+        );
+    }
+    let weighted = match (a.weight, a.pareto) {
+        (Some(w), _) => Some(optimise_weighted(&vehicle, &s, w)?),
+        (None, None) => Some(optimise_weighted(&vehicle, &s, 0.5)?),
+        _ => None,
+    };
+    let front = a.pareto.map(|n| pareto(&vehicle, &s, n)).transpose()?;
+    let schedule = a
+        .schedule
+        .then(|| semi_active_schedule(&vehicle, &s))
+        .transpose()?;
+    if let Some(f) = &front {
+        io::write_atomic(
+            &a.out.join("pareto.svg"),
+            hps_report::xy_svg(&front_figure(f))?.as_bytes(),
+        )?;
+        io::write_atomic(
+            &a.out.join("pareto.csv"),
+            hps_report::csv(&front_table(f)?).as_bytes(),
+        )?;
+    }
+    if let Some(sc) = &schedule {
+        io::write_atomic(
+            &a.out.join("schedule.csv"),
+            hps_report::csv(&schedule_table(sc)?).as_bytes(),
+        )?;
+    }
+    if a.json {
+        let o = Output {
+            tool: format!("hps {}", env!("CARGO_PKG_VERSION")),
+            weighted,
+            front,
+            schedule,
+        };
+        crate::out::print(&(serde_json::to_string_pretty(&o)? + "\n"));
+        return Ok(());
+    }
+    outln!(
+        "Conductor sizing: static = tandem peak imbalance over the 5 km/h bump; dynamic = {} spectral tandem DLSC at {:?} km/h on ISO 8608 class {} ({}-{} cycles/m), stochastic valve linearisation at each speed{}",
+        if a.worst { "worst" } else { "mean" },
+        s.speeds_kmh,
+        s.road_class.letter(),
+        s.band.n_min(),
+        s.band.n_max(),
+        if s.max_reynolds.is_some() { "; constraint: conductor Re <= 2300 on the bump" } else { "" }
+    );
+    if let Some(w) = &weighted {
+        outln!(
+            "weight {}: chosen {} ; static imbalance {:.3} %, DLSC {:.3} % ; solver status {:?} after {} iterations, {} evaluations",
+            w.weight,
+            label_of(&w.measures),
+            w.measures.static_measure * 100.0,
+            w.measures.dynamic_percent,
+            w.status,
+            w.iterations,
+            w.evaluations
+        );
+        for c in &w.measures.constraints {
+            outln!("  constraint {}: {:.4} (<= 0 is met)", c.name, c.value);
+        }
+    }
+    if let Some(f) = &front {
+        outln!(
+            "Pareto front ({} points kept, {} dropped):",
+            f.points.len(),
+            f.dropped.len()
+        );
+        crate::out::print(&hps_report::aligned_text(&front_table(f)?, 4));
+        for m in &f.paper_designs {
+            outln!(
+                "  paper design {}: static {:.3} %, DLSC {:.3} %, constraints met: {}",
+                m.label,
+                m.static_measure * 100.0,
+                m.dynamic_percent,
+                m.max_violation <= 1e-6
+            );
+        }
+    }
+    if let Some(sc) = &schedule {
+        outln!(
+            "Semi-active schedule: fully open ({:.1} mm) on the bump; best fixed diameter {:.2} mm (mean DLSC {:.3} %), schedule mean DLSC {:.3} %",
+            sc.bump_diameter_m * 1e3,
+            sc.best_fixed_diameter_m * 1e3,
+            sc.best_fixed_mean_dlsc_percent,
+            sc.mean_dlsc_percent
+        );
+        crate::out::print(&hps_report::aligned_text(&schedule_table(sc)?, 4));
+    }
+    if front.is_some() || schedule.is_some() {
+        outln!("wrote results to {}", a.out.display());
+    }
+    Ok(())
+}
