@@ -2,7 +2,7 @@
 
 use std::f64::consts::PI;
 
-use crate::error::RoadError;
+use crate::error::{positive, RoadError};
 use crate::RoadProfile;
 
 /// `z(x) = H/2 (1 − cos(2π x / L_b))` for `0 ≤ x ≤ L_b`, else 0.
@@ -20,20 +20,8 @@ impl SpeedBump {
     /// A bump of peak height `height_m` (H, m, > 0) and length `length_m`
     /// (L_b, m, > 0), starting at road position 0.
     pub fn new(height_m: f64, length_m: f64) -> Result<Self, RoadError> {
-        if !(height_m.is_finite() && height_m > 0.0) {
-            return Err(RoadError::NotPositive {
-                field: "bump height H",
-                value: height_m,
-                unit: "m",
-            });
-        }
-        if !(length_m.is_finite() && length_m > 0.0) {
-            return Err(RoadError::NotPositive {
-                field: "bump length L_b",
-                value: length_m,
-                unit: "m",
-            });
-        }
+        positive("bump height H", height_m, "m")?;
+        positive("bump length L_b", length_m, "m")?;
         Ok(Self {
             height: height_m,
             length: length_m,
@@ -52,14 +40,6 @@ impl SpeedBump {
 }
 
 impl RoadProfile for SpeedBump {
-    fn height(&self, x: f64) -> f64 {
-        self.height_and_slope(x).0
-    }
-
-    fn slope(&self, x: f64) -> f64 {
-        self.height_and_slope(x).1
-    }
-
     fn height_and_slope(&self, x: f64) -> (f64, f64) {
         if !x.is_finite() {
             return (f64::NAN, f64::NAN);

@@ -169,3 +169,17 @@ pub enum CsvError {
         found: usize,
     },
 }
+
+/// `Ok(value)` if `value` is finite and > 0, else [`RoadError::NotPositive`]
+/// naming `field` and `unit`.
+pub(crate) fn positive(
+    field: &'static str,
+    value: f64,
+    unit: &'static str,
+) -> Result<f64, RoadError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(RoadError::NotPositive { field, value, unit })
+    }
+}

@@ -44,16 +44,19 @@ pub use speed::Speed;
 /// direction of travel. Implementations are total: every finite `x` gives a
 /// finite height; a non-finite `x` gives NaN.
 pub trait RoadProfile {
+    /// Road height `z(x)` (m, positive up) and slope `dz/dx` (m/m, its exact
+    /// derivative) at `x` (m), together: every profile computes both from
+    /// the same interpolation or formula.
+    fn height_and_slope(&self, x: f64) -> (f64, f64);
+
     /// Road height `z(x)` (m, positive up).
-    fn height(&self, x: f64) -> f64;
+    fn height(&self, x: f64) -> f64 {
+        self.height_and_slope(x).0
+    }
 
-    /// Road slope `dz/dx` (m/m) at `x` (m): the exact derivative of
-    /// [`RoadProfile::height`].
-    fn slope(&self, x: f64) -> f64;
-
-    /// Height (m) and slope (m/m) at `x` (m) together (often cheaper).
-    fn height_and_slope(&self, x: f64) -> (f64, f64) {
-        (self.height(x), self.slope(x))
+    /// Road slope `dz/dx` (m/m) at `x` (m).
+    fn slope(&self, x: f64) -> f64 {
+        self.height_and_slope(x).1
     }
 
     /// Positions (m), sorted, where the profile's slope or curvature jumps
@@ -64,12 +67,6 @@ pub trait RoadProfile {
 }
 
 impl<R: RoadProfile + ?Sized> RoadProfile for &R {
-    fn height(&self, x: f64) -> f64 {
-        (**self).height(x)
-    }
-    fn slope(&self, x: f64) -> f64 {
-        (**self).slope(x)
-    }
     fn height_and_slope(&self, x: f64) -> (f64, f64) {
         (**self).height_and_slope(x)
     }
@@ -79,12 +76,6 @@ impl<R: RoadProfile + ?Sized> RoadProfile for &R {
 }
 
 impl<R: RoadProfile + ?Sized> RoadProfile for Box<R> {
-    fn height(&self, x: f64) -> f64 {
-        (**self).height(x)
-    }
-    fn slope(&self, x: f64) -> f64 {
-        (**self).slope(x)
-    }
     fn height_and_slope(&self, x: f64) -> (f64, f64) {
         (**self).height_and_slope(x)
     }
@@ -98,14 +89,11 @@ impl<R: RoadProfile + ?Sized> RoadProfile for Box<R> {
 pub struct Flat;
 
 impl RoadProfile for Flat {
-    fn height(&self, x: f64) -> f64 {
+    fn height_and_slope(&self, x: f64) -> (f64, f64) {
         if x.is_finite() {
-            0.0
+            (0.0, 0.0)
         } else {
-            f64::NAN
+            (f64::NAN, f64::NAN)
         }
-    }
-    fn slope(&self, x: f64) -> f64 {
-        self.height(x)
     }
 }

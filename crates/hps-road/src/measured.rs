@@ -186,14 +186,6 @@ fn parse_field(line: usize, column: &'static str, text: &str) -> Result<f64, Csv
 }
 
 impl RoadProfile for MeasuredRoad {
-    fn height(&self, x: f64) -> f64 {
-        self.height_and_slope(x).0
-    }
-
-    fn slope(&self, x: f64) -> f64 {
-        self.height_and_slope(x).1
-    }
-
     fn height_and_slope(&self, x: f64) -> (f64, f64) {
         if !x.is_finite() {
             return (f64::NAN, f64::NAN);

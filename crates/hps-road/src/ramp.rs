@@ -2,7 +2,7 @@
 
 use std::f64::consts::PI;
 
-use crate::error::RoadError;
+use crate::error::{positive, RoadError};
 use crate::speed::Speed;
 use crate::RoadProfile;
 
@@ -30,13 +30,7 @@ impl<R: RoadProfile> RampIn<R> {
                 unit: "m",
             });
         }
-        if !(length_m.is_finite() && length_m > 0.0) {
-            return Err(RoadError::NotPositive {
-                field: "ramp-in length",
-                value: length_m,
-                unit: "m",
-            });
-        }
+        positive("ramp-in length", length_m, "m")?;
         Ok(Self {
             inner,
             start: start_m,
@@ -52,13 +46,7 @@ impl<R: RoadProfile> RampIn<R> {
         duration_s: f64,
         speed: Speed,
     ) -> Result<Self, RoadError> {
-        if !(duration_s.is_finite() && duration_s > 0.0) {
-            return Err(RoadError::NotPositive {
-                field: "ramp-in duration",
-                value: duration_s,
-                unit: "s",
-            });
-        }
+        positive("ramp-in duration", duration_s, "s")?;
         Self::new(inner, start_m, duration_s * speed.mps())
     }
 
@@ -95,14 +83,6 @@ impl<R: RoadProfile> RampIn<R> {
 }
 
 impl<R: RoadProfile> RoadProfile for RampIn<R> {
-    fn height(&self, x: f64) -> f64 {
-        self.height_and_slope(x).0
-    }
-
-    fn slope(&self, x: f64) -> f64 {
-        self.height_and_slope(x).1
-    }
-
     fn height_and_slope(&self, x: f64) -> (f64, f64) {
         if !x.is_finite() {
             return (f64::NAN, f64::NAN);

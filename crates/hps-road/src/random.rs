@@ -40,7 +40,7 @@ use rand_chacha::ChaCha20Rng;
 use rustfft::num_complex::Complex64;
 use rustfft::FftPlannerScalar;
 
-use crate::error::RoadError;
+use crate::error::{positive, RoadError};
 use crate::hermite::hermite;
 use crate::iso8608::{Band, RoadClass};
 use crate::RoadProfile;
@@ -108,13 +108,7 @@ impl RandomRoad {
     /// length, a band holding no bin midpoint, or a grid beyond 2²⁴ nodes.
     pub fn synthesize(spec: &RandomRoadSpec) -> Result<Self, RoadError> {
         let d = spec.length;
-        if !(d.is_finite() && d > 0.0) {
-            return Err(RoadError::NotPositive {
-                field: "analysed length D",
-                value: d,
-                unit: "m",
-            });
-        }
+        positive("analysed length D", d, "m")?;
         let dn = 1.0 / d;
         let (n_min, n_max) = (spec.band.n_min(), spec.band.n_max());
         let k_lo = (n_min * d - 0.5).ceil().max(0.0);
@@ -258,14 +252,6 @@ fn tabulate(components: &[Component], k_lo: usize, n: usize) -> Vec<[f64; 2]> {
 }
 
 impl RoadProfile for RandomRoad {
-    fn height(&self, x: f64) -> f64 {
-        self.height_and_slope(x).0
-    }
-
-    fn slope(&self, x: f64) -> f64 {
-        self.height_and_slope(x).1
-    }
-
     fn height_and_slope(&self, x: f64) -> (f64, f64) {
         if !x.is_finite() {
             return (f64::NAN, f64::NAN);

@@ -46,11 +46,9 @@ pub struct TravellingSine {
 }
 
 impl RoadProfile for TravellingSine {
-    fn height(&self, x: f64) -> f64 {
-        self.amplitude * (self.wavenumber * x).sin()
-    }
-    fn slope(&self, x: f64) -> f64 {
-        self.amplitude * self.wavenumber * (self.wavenumber * x).cos()
+    fn height_and_slope(&self, x: f64) -> (f64, f64) {
+        let (s, c) = (self.wavenumber * x).sin_cos();
+        (self.amplitude * s, self.amplitude * self.wavenumber * c)
     }
 }
 
