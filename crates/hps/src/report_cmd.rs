@@ -609,7 +609,7 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
             "A conductor between the tandem units equalises static load exactly (kerb LSC = 1) and evens out slow, bump-type loads: at d = 20-30 mm both tandem axles peak at about 56 kN instead of 76 and 63 kN unconnected.".into(),
             "The same conductor lets the tandem's anti-phase wheel hop push oil through it instead of through the damper valves: that mode's damping falls from about 0.3 at 10 mm to 0.01 at 30 mm, and the dynamic load sharing at speed gets worse as d grows. With these parameters no fixed conductor beats the unconnected truck dynamically.".into(),
             format!(
-                "For a fixed conductor the designer's choice is about {chosen_mm:.0} mm: the smallest diameter that keeps the bump flow laminar (Re <= 2300) and the bump peaks equal within {:.1} %. The paper's 10 mm shares the bump loads poorly ({:.0} % imbalance) and breaks the laminar limit.",
+                "For a fixed conductor the designer's choice is about {chosen_mm:.0} mm: the smallest diameter above the Reynolds gap (Re <= 2300 on the bump holds below about 8 mm and above about 19 mm), with the bump peaks equal within {:.1} %. The paper's 10 mm shares the bump loads poorly ({:.0} % imbalance) and breaks the laminar limit.",
                 weighted.measures.static_measure * 100.0,
                 front.paper_designs.iter().find(|m| m.label == "d = 10 mm").map_or(f64::NAN, |m| m.static_measure * 100.0)
             ),
