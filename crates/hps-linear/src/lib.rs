@@ -277,12 +277,7 @@ pub fn linearise(
     let resistance = valve.resistances(model)?;
     let so = second_order(model, &resistance);
     let lay = &model.layout;
-    let (np, nq, na, nu) = (
-        lay.n_mech(),
-        lay.n_coords(),
-        model.axles.len(),
-        model.units.len(),
-    );
+    let (np, nq, na) = (lay.n_mech(), lay.n_coords(), model.axles.len());
     let massive: Vec<usize> = (0..np)
         .chain(lay.flow_states.iter().map(|&c| lay.volume(c)))
         .collect();
@@ -520,7 +515,6 @@ pub fn linearise(
     // Shift x' = x − B₁ z_r so that no road velocity enters the state equation.
     let b = &b0 + &a * &b1;
     let d = &d0 + &c * &b1;
-    let _ = nu;
 
     let ct_shift: Vec<bool> = (0..n).map(|i| (0..na).any(|j| b1[(i, j)] != 0.0)).collect();
     let states = state_signals(model, &ct_shift);

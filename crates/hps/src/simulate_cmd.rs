@@ -6,7 +6,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
-use hps_model::{Model, P_ATM};
+use hps_model::Model;
 use hps_report::{Cell, Marker, Series, Table, TimeFigure, TimePanel};
 use hps_road::{
     AxleInputs, Band, MeasuredRoad, RampIn, RandomRoad, RandomRoadSpec, RoadClass, RoadProfile,
@@ -382,12 +382,11 @@ pub fn summary_text(model: &Model, r: &SimResult, s: &SimSettings) -> Result<Str
             r.summary.min_gas_fraction[u] * 100.0
         );
     }
-    let _ = P_ATM;
     out += &format!(
         "integrator: {} steps accepted, {} rejected, {} rhs evaluations\n",
         r.summary.steps_accepted, r.summary.steps_rejected, r.summary.rhs_evaluations
     );
-    if model.conductors.iter().any(|_| true) {
+    if !model.conductors.is_empty() {
         out += "note: the conductor law is quasi-steady laminar; at wheel-hop frequency the Womersley number is 4-12, so it is itself an approximation (MODEL.md 3.5)\n";
     }
     for w in r.warnings(model, s) {
