@@ -1,6 +1,9 @@
 //! One simulation run: settings, the ODE wrapper, the sampling observer and
 //! the summary of events.
 
+use std::cell::RefCell;
+use std::rc::Rc;
+
 use hps_model::{Internals, Model, ModelError, P_ATM};
 use hps_ode::{
     integrate, AcceptedStep, Control, IntegrationError, Observer, Settings, Status, Tolerance,
@@ -186,7 +189,10 @@ impl SimResult {
 struct Driven<'a, R> {
     model: &'a Model,
     road: &'a AxleInputs<R>,
-    ws: Internals,
+    /// Shared with the recorder: after an accepted step the integrator's last
+    /// evaluation was at (t_new, y_new) (the FSAL stage of Dormand–Prince),
+    /// so the recorder reads events and extremes there without evaluating again.
+    ws: Rc<RefCell<Internals>>,
     inputs: Vec<RoadInput>,
     zr: Vec<f64>,
     zr_dot: Vec<f64>,
@@ -201,7 +207,8 @@ impl<R: RoadProfile> Driven<'_, R> {
             self.zr[i] = r.height;
             self.zr_dot[i] = r.velocity;
         }
-        self.model.rhs(x, &self.zr, &self.zr_dot, &mut self.ws, dx)
+        self.model
+            .rhs(x, &self.zr, &self.zr_dot, &mut self.ws.borrow_mut(), dx)
     }
 }
 
@@ -225,7 +232,10 @@ impl<R: RoadProfile> hps_ode::OdeSystem for Driven<'_, R> {
 }
 
 struct Recorder<'a, R> {
+    /// The recorder's own copy of the driven model, for the samples.
     sys: Driven<'a, R>,
+    /// The integrator's workspace (see [`Driven::ws`]).
+    last: Rc<RefCell<Internals>>,
     settings: &'a SimSettings,
     next_sample: usize,
     dt: f64,
@@ -243,16 +253,9 @@ struct Recorder<'a, R> {
 }
 
 impl<R: RoadProfile> Recorder<'_, R> {
-    /// Records outputs at time `t` and state `x`; `sample` adds them to the histories.
-    fn record(&mut self, t: f64, x: &[f64], sample: bool) {
-        let mut dx = std::mem::take(&mut self.dx);
-        let ok = self.sys.eval(t, x, &mut dx).is_ok();
-        self.dx = dx;
-        if !ok {
-            return;
-        }
+    /// Tracks extremes and events at time `t` from the internals `ws`.
+    fn observe(&mut self, t: f64, ws: &Internals) {
         let m = self.sys.model;
-        let ws = &self.sys.ws;
         for (c, q) in ws.conductor_flow.iter().enumerate() {
             let re = m.reynolds(c, *q);
             if re > self.summary.max_reynolds[c].0 {
@@ -302,33 +305,46 @@ impl<R: RoadProfile> Recorder<'_, R> {
                 self.lifted[a] = ws.lifted_off[a];
             }
         }
-        if sample {
-            let h = &mut self.h;
-            h.time.push(t);
-            for (a, r) in self.sys.zr.iter().enumerate() {
-                h.road_height[a].push(*r);
-                h.tyre_force[a].push(ws.tyre_force[a]);
-            }
-            for u in 0..m.units.len() {
-                h.strut_force[u].push(ws.strut_force[u]);
-                h.stroke[u].push(ws.stroke[u]);
-                h.p3_abs[u].push(ws.p3_abs[u]);
-                h.p1[u].push(ws.p1[u]);
-                h.valve_flow[u].push(ws.valve_flow[u]);
-            }
-            for (c, q) in ws.conductor_flow.iter().enumerate() {
-                h.conductor_flow[c].push(*q);
-                h.reynolds[c].push(m.reynolds(c, *q));
-            }
-            h.state.push(x.to_vec());
+    }
+
+    /// Evaluates the outputs at sample time `t`, state `x`, tracks events and
+    /// extremes there, and appends them to the histories.
+    fn sample(&mut self, t: f64, x: &[f64]) {
+        let mut dx = std::mem::take(&mut self.dx);
+        let ok = self.sys.eval(t, x, &mut dx).is_ok();
+        self.dx = dx;
+        if !ok {
+            return;
         }
+        let shared = Rc::clone(&self.sys.ws);
+        let ws = shared.borrow();
+        self.observe(t, &ws);
+        let m = self.sys.model;
+        let h = &mut self.h;
+        h.time.push(t);
+        for (a, r) in self.sys.zr.iter().enumerate() {
+            h.road_height[a].push(*r);
+            h.tyre_force[a].push(ws.tyre_force[a]);
+        }
+        for u in 0..m.units.len() {
+            h.strut_force[u].push(ws.strut_force[u]);
+            h.stroke[u].push(ws.stroke[u]);
+            h.p3_abs[u].push(ws.p3_abs[u]);
+            h.p1[u].push(ws.p1[u]);
+            h.valve_flow[u].push(ws.valve_flow[u]);
+        }
+        for (c, q) in ws.conductor_flow.iter().enumerate() {
+            h.conductor_flow[c].push(*q);
+            h.reynolds[c].push(m.reynolds(c, *q));
+        }
+        h.state.push(x.to_vec());
     }
 }
 
 impl<R: RoadProfile> Observer for Recorder<'_, R> {
     fn start(&mut self, t0: f64, y0: &[f64]) -> Control {
         if self.n_samples > 0 && (t0 - 0.0).abs() < 1e-15 {
-            self.record(t0, y0, true);
+            self.sample(t0, y0);
             self.next_sample = 1;
         }
         Control::Continue
@@ -342,12 +358,14 @@ impl<R: RoadProfile> Observer for Recorder<'_, R> {
             }
             let mut buf = std::mem::take(&mut self.buf);
             step.interpolant.eval(ts, &mut buf);
-            self.record(ts, &buf, true);
+            self.sample(ts, &buf);
             self.buf = buf;
             self.next_sample += 1;
         }
-        // Events and extremes also at every step end, between samples.
-        self.record(step.t_new, step.y_new, false);
+        // Events and extremes also at every step end, between samples, from
+        // the integrator's own last evaluation (at t_new, y_new).
+        let last = Rc::clone(&self.last);
+        self.observe(step.t_new, &last.borrow());
         (self.progress)(step.t_new / self.t_end);
         if self.bottomed.is_some() {
             Control::Stop
@@ -421,15 +439,17 @@ pub fn simulate<R: RoadProfile>(
     let dt = 1.0 / settings.sample_rate_hz;
     let n_samples = (t_end / dt + 1e-9).floor() as usize + 1;
     let chans = |k: usize| vec![Vec::with_capacity(n_samples); k];
+    let last = Rc::new(RefCell::new(model.workspace()));
     let mut rec = Recorder {
         sys: Driven {
             model,
             road,
-            ws: model.workspace(),
+            ws: Rc::new(RefCell::new(model.workspace())),
             inputs: vec![RoadInput::default(); na],
             zr: vec![0.0; na],
             zr_dot: vec![0.0; na],
         },
+        last: Rc::clone(&last),
         settings,
         next_sample: 0,
         dt,
@@ -470,7 +490,7 @@ pub fn simulate<R: RoadProfile>(
     let mut sys = Driven {
         model,
         road,
-        ws: model.workspace(),
+        ws: last,
         inputs: vec![RoadInput::default(); na],
         zr: vec![0.0; na],
         zr_dot: vec![0.0; na],
