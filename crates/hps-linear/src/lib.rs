@@ -23,34 +23,68 @@ use faer::Mat;
 use hps_lti::{LtiError, Signal, StateSpace};
 use hps_model::{Model, StateLayout};
 
-/// How each damper valve's law is replaced by a linear resistance.
+/// How each damper valve's law, and each conductor's quasi-steady friction
+/// law, is replaced by a linear resistance.
+///
+/// The amplitudes are one per unit (its valve flow), optionally followed by
+/// one per conductor (its flow). Without conductor amplitudes the conductors
+/// take their tangent resistance `R_c`, which is exact for laminar friction
+/// (the paper's law) and the tangent of the all-regime law.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ValveLinearisation {
-    /// The Jacobian at zero flow: `R_lam` only (nearly undamped; for checking).
+    /// The Jacobian at zero flow: `R_lam` only (nearly undamped; for checking),
+    /// `R_c` for every conductor.
     Tangent,
-    /// Describing function at the given valve-flow amplitude per unit, m³/s:
-    /// `R_lam + (8/(3π)) k_v q̂`.
+    /// Describing function at the given flow amplitudes, m³/s: valves
+    /// `R_lam + (8/(3π)) k_v q̂`, conductors `(1/(π q̂)) ∫ Δp(q̂ sin θ) sin θ dθ`.
     Harmonic(Vec<f64>),
-    /// Gaussian equivalent at the given valve-flow standard deviation per
-    /// unit, m³/s: `R_lam + √(8/π) k_v σ_q`.
+    /// Gaussian equivalent at the given flow standard deviations, m³/s: valves
+    /// `R_lam + √(8/π) k_v σ_q`, conductors `E[Δp'(q)]`.
     Stochastic(Vec<f64>),
 }
 
 impl ValveLinearisation {
     /// Harmonic at the same stroke-velocity amplitude `v_hat` (m/s) in every
-    /// unit, i.e. valve-flow amplitude `A_p v̂`.
+    /// unit, i.e. valve-flow amplitude `A_p v̂`, and the same flow amplitude
+    /// in each conductor as in the valve of its `from` unit.
     pub fn harmonic_stroke_velocity(model: &Model, v_hat: f64) -> Self {
-        ValveLinearisation::Harmonic(model.units.iter().map(|u| u.area * v_hat).collect())
+        let units = model.units.iter().map(|u| u.area * v_hat);
+        let conductors = model
+            .conductors
+            .iter()
+            .map(|c| model.units[c.from].area * v_hat);
+        ValveLinearisation::Harmonic(units.chain(conductors).collect())
+    }
+
+    /// The equivalent resistance of each conductor's quasi-steady law, Pa s/m³.
+    pub fn conductor_resistances(&self, model: &Model) -> Result<Vec<f64>, LinearError> {
+        self.resistances(model)?;
+        let (nu, nc) = (model.units.len(), model.conductors.len());
+        let amplitude = |v: &[f64], c: usize| v.get(nu + c).copied();
+        Ok((0..nc)
+            .map(|c| {
+                let law = &model.conductors[c].law;
+                match self {
+                    ValveLinearisation::Tangent => law.tangent_resistance(),
+                    ValveLinearisation::Harmonic(v) => amplitude(v, c)
+                        .map_or(law.tangent_resistance(), |q| law.harmonic_resistance(q)),
+                    ValveLinearisation::Stochastic(v) => amplitude(v, c)
+                        .map_or(law.tangent_resistance(), |q| law.stochastic_resistance(q)),
+                }
+            })
+            .collect())
     }
 
     /// The resistance of each unit's valve (with floating-piston friction), Pa s/m³.
     pub fn resistances(&self, model: &Model) -> Result<Vec<f64>, LinearError> {
         let per_unit = |v: &Vec<f64>, what: &'static str| -> Result<(), LinearError> {
-            if v.len() != model.units.len() {
+            let (nu, nc) = (model.units.len(), model.conductors.len());
+            if v.len() != nu && v.len() != nu + nc {
                 return Err(LinearError::Amplitudes {
                     what,
                     got: v.len(),
-                    expected: model.units.len(),
+                    expected: nu,
+                    with_conductors: nu + nc,
                 });
             }
             if let Some(bad) = v.iter().find(|a| !(a.is_finite() && **a >= 0.0)) {
@@ -69,7 +103,7 @@ impl ValveLinearisation {
                 model
                     .units
                     .iter()
-                    .zip(q)
+                    .zip(q.iter())
                     .map(|(u, q)| u.valve.harmonic_resistance(*q))
                     .collect()
             }
@@ -78,7 +112,7 @@ impl ValveLinearisation {
                 model
                     .units
                     .iter()
-                    .zip(s)
+                    .zip(s.iter())
                     .map(|(u, s)| u.valve.stochastic_resistance(*s))
                     .collect()
             }
@@ -136,11 +170,15 @@ impl OutputSet {
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum LinearError {
-    #[error("{what}: {got} values given, expected one per unit ({expected})")]
+    #[error(
+        "{what}: {got} values given, expected one per unit ({expected}), \
+         or one per unit and then one per conductor ({with_conductors})"
+    )]
     Amplitudes {
         what: &'static str,
         got: usize,
         expected: usize,
+        with_conductors: usize,
     },
     #[error("{what} = {value}: expected a non-negative finite value in m^3/s")]
     Amplitude { what: &'static str, value: f64 },
@@ -166,6 +204,8 @@ pub struct SecondOrder {
     pub w: Mat<f64>,
     /// Equivalent valve resistance per unit, Pa s/m³.
     pub resistance: Vec<f64>,
+    /// Equivalent quasi-steady resistance per conductor, Pa s/m³.
+    pub conductor_resistance: Vec<f64>,
 }
 
 /// A linear model with its parts.
@@ -176,10 +216,18 @@ pub struct Linearisation {
     pub valve: ValveLinearisation,
     /// `B₁` (velocity-input matrix before the state shift), for the record.
     pub b_velocity: Mat<f64>,
+    /// The ports of [`linearise_ports`] (empty for [`linearise`]).
+    pub ports: Vec<Port>,
 }
 
-/// Builds the second-order network for the given valve resistances.
-pub fn second_order(model: &Model, resistance: &[f64]) -> SecondOrder {
+/// Builds the second-order network for the given valve and conductor
+/// resistances (Pa s/m³). Unsteady friction's weighting-function states are
+/// not part of it (see [`linearise`]); their conductors carry `I_c`.
+pub fn second_order(
+    model: &Model,
+    resistance: &[f64],
+    conductor_resistance: &[f64],
+) -> SecondOrder {
     let lay = &model.layout;
     let (np, nq, na, nu) = (
         lay.n_mech(),
@@ -215,7 +263,7 @@ pub fn second_order(model: &Model, resistance: &[f64]) -> SecondOrder {
     for (c, cd) in model.conductors.iter().enumerate() {
         let k = lay.volume(c);
         mass[(k, k)] += cd.inertance;
-        damping[(k, k)] += 1.0 / cd.conductance;
+        damping[(k, k)] += conductor_resistance[c];
     }
     for (ui, up) in model.units.iter().enumerate() {
         let kg = up.gas_pressure_slope();
@@ -250,6 +298,7 @@ pub fn second_order(model: &Model, resistance: &[f64]) -> SecondOrder {
         forcing_c,
         w,
         resistance: resistance.to_vec(),
+        conductor_resistance: conductor_resistance.to_vec(),
     }
 }
 
@@ -268,16 +317,71 @@ fn sub(m: &Mat<f64>, rows: &[usize], cols: &[usize]) -> Mat<f64> {
     Mat::from_fn(rows.len(), cols.len(), |i, j| m[(rows[i], cols[j])])
 }
 
-/// Linearises the model about its static equilibrium.
+/// How unsteady (frequency-dependent) conductor friction enters the linear model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum UnsteadyForm {
+    /// The fitted weighting-function states (the time-domain form): the
+    /// state order is the nonlinear model's.
+    Fitted,
+    /// The inertance form `R_eq + jω I_c` with one port per unsteady
+    /// conductor, to be closed by the exact excess impedance.
+    Ports,
+}
+
+/// A port of [`linearise_ports`]: a pressure input `w` added to the driving
+/// pressure difference of an unsteady conductor's loop (`I_c q̇ = P1_from −
+/// P1_to − R_eq q + w`), and that conductor's flow `q` as an output. Closing
+/// it with `w = −δ(ω) q`, `δ = ConductorLaw::unsteady_excess`, gives the
+/// exact (Womersley) frequency response.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Port {
+    /// Conductor index in the model.
+    pub conductor: usize,
+    /// Input index of the pressure `w` (Pa) in the state space.
+    pub input: usize,
+    /// Output index of the flow `q` (m³/s) in the state space.
+    pub output: usize,
+}
+
+/// Linearises the model about its static equilibrium. Unsteady conductors
+/// carry their fitted weighting-function states, so the state order is that
+/// of [`hps_model::StateLayout`] and A is the rhs Jacobian under `tangent`.
 pub fn linearise(
     model: &Model,
     valve: &ValveLinearisation,
     outputs: OutputSet,
 ) -> Result<Linearisation, LinearError> {
+    build(model, valve, outputs, UnsteadyForm::Fitted)
+}
+
+/// Like [`linearise`], but unsteady conductors are in the inertance form
+/// `R_eq + jω I_c` and each gets a [`Port`]: an extra input (pressure in its
+/// loop, after the road inputs) and an extra output (its flow, after the
+/// requested outputs). Without unsteady conductors it equals [`linearise`].
+pub fn linearise_ports(
+    model: &Model,
+    valve: &ValveLinearisation,
+    outputs: OutputSet,
+) -> Result<Linearisation, LinearError> {
+    build(model, valve, outputs, UnsteadyForm::Ports)
+}
+
+fn build(
+    model: &Model,
+    valve: &ValveLinearisation,
+    outputs: OutputSet,
+    form: UnsteadyForm,
+) -> Result<Linearisation, LinearError> {
     let resistance = valve.resistances(model)?;
-    let so = second_order(model, &resistance);
+    let conductor_resistance = valve.conductor_resistances(model)?;
+    let so = second_order(model, &resistance, &conductor_resistance);
     let lay = &model.layout;
     let (np, nq, na) = (lay.n_mech(), lay.n_coords(), model.axles.len());
+    let (ny, n_ports) = match form {
+        UnsteadyForm::Fitted => (lay.n_weighting(), 0),
+        UnsteadyForm::Ports => (0, lay.unsteady.len()),
+    };
+    let n_in = na + n_ports;
     let massive: Vec<usize> = (0..np)
         .chain(lay.flow_states.iter().map(|&c| lay.volume(c)))
         .collect();
@@ -286,7 +390,8 @@ pub fn linearise(
         .map(|c| lay.volume(c))
         .collect();
     let nm = massive.len();
-    let n = nq + nm;
+    let n_rat = nq + nm;
+    let n = n_rat + ny;
     let all: Vec<usize> = (0..nq).collect();
     // Massless volumes: C_ll q̇_l = −C_lm v_m − K_l q.
     let (xl_q, xl_v) = if massless.is_empty() {
@@ -315,8 +420,8 @@ pub fn linearise(
         &sub(&so.forcing_c, &massive, &(0..na).collect::<Vec<_>>()),
     )?;
     let mut a = Mat::<f64>::zeros(n, n);
-    let mut b0 = Mat::<f64>::zeros(n, na);
-    let mut b1 = Mat::<f64>::zeros(n, na);
+    let mut b0 = Mat::<f64>::zeros(n, n_in);
+    let mut b1 = Mat::<f64>::zeros(n, n_in);
     for (j, &k) in massive.iter().enumerate() {
         a[(k, nq + j)] = 1.0;
     }
@@ -340,11 +445,69 @@ pub fn linearise(
             b1[(nq + i, j)] = b1m[(i, j)];
         }
     }
+    // Unsteady friction. Row j of the massive block is the loop equation of
+    // conductor c: I_c q̇ = … − (R_c/2) Σ y_i (fitted) or … + w (port).
+    let loop_row = |c: usize| {
+        massive
+            .iter()
+            .position(|&k| k == lay.volume(c))
+            .expect("unsteady conductors are massive")
+    };
+    let mut port_rows = Vec::new();
+    if !lay.unsteady.is_empty() {
+        let mut force = Mat::<f64>::zeros(nm, lay.unsteady.len());
+        for (u, &c) in lay.unsteady.iter().enumerate() {
+            force[(loop_row(c), u)] = 1.0;
+        }
+        // Acceleration per unit loop pressure.
+        let per_pressure = -solve(&mmm, &force)?;
+        for (u, &c) in lay.unsteady.iter().enumerate() {
+            let j = loop_row(c);
+            let law = &model.conductors[c].law;
+            match form {
+                UnsteadyForm::Ports => {
+                    // The port pressure drives the flow (w = −δ q closes it).
+                    for i in 0..nm {
+                        b0[(nq + i, na + u)] = -per_pressure[(i, u)];
+                    }
+                    port_rows.push((c, nq + j));
+                }
+                UnsteadyForm::Fitted => {
+                    let k0 = n_rat + u * lay.n_terms;
+                    for i in 0..nm {
+                        for t in 0..lay.n_terms {
+                            a[(nq + i, k0 + t)] += 0.5 * law.r_c * per_pressure[(i, u)];
+                        }
+                    }
+                    let _ = j;
+                }
+            }
+        }
+        if form == UnsteadyForm::Fitted {
+            // ẏ_i = −(n_i ν/r²) y_i + m_i q̇, q̇ the loop row's acceleration.
+            for (u, &c) in lay.unsteady.iter().enumerate() {
+                let r = nq + loop_row(c);
+                let k0 = n_rat + u * lay.n_terms;
+                for (t, &(rate, m)) in model.conductors[c].law.weighting_terms().iter().enumerate()
+                {
+                    let row = k0 + t;
+                    for k in 0..n {
+                        a[(row, k)] = m * a[(r, k)];
+                    }
+                    a[(row, row)] -= rate;
+                    for k in 0..n_in {
+                        b0[(row, k)] = m * b0[(r, k)];
+                        b1[(row, k)] = m * b1[(r, k)];
+                    }
+                }
+            }
+        }
+    }
 
     // Outputs as y = Cx x + Cd ẋ + D0 u + D1 u̇ in the unshifted states.
     let mut rows: Vec<OutputRow> = Vec::new();
     let zero_x = || vec![0.0; n];
-    let zero_u = || vec![0.0; na];
+    let zero_u = || vec![0.0; n_in];
     for (ai, ax) in model.axles.iter().enumerate() {
         let (mut cx, cd, mut d0, mut d1) = (zero_x(), zero_x(), zero_u(), zero_u());
         cx[lay.z_u(ai)] = -ax.k_t;
@@ -499,6 +662,28 @@ pub fn linearise(
             ));
         }
     }
+    let mut ports = Vec::new();
+    for (u, &(c, state)) in port_rows.iter().enumerate() {
+        let mut cx = zero_x();
+        cx[state] = 1.0;
+        let name = &model.conductors[c].name;
+        ports.push(Port {
+            conductor: c,
+            input: na + u,
+            output: rows.len(),
+        });
+        rows.push(OutputRow(
+            Signal::new(
+                format!("q_port_{name}"),
+                "m^3/s",
+                format!("flow through conductor {name} (port of the exact line impedance)"),
+            ),
+            cx,
+            zero_x(),
+            zero_u(),
+            zero_u(),
+        ));
+    }
     let p = rows.len();
     let to_mat = |k: usize, cols: usize| -> Mat<f64> {
         Mat::from_fn(p, cols, |i, j| match k {
@@ -508,7 +693,7 @@ pub fn linearise(
             _ => rows[i].4[j],
         })
     };
-    let (cx, cd, d0, d1) = (to_mat(0, n), to_mat(1, n), to_mat(2, na), to_mat(3, na));
+    let (cx, cd, d0, d1) = (to_mat(0, n), to_mat(1, n), to_mat(2, n_in), to_mat(3, n_in));
     let c = &cx + &cd * &a;
     let d0 = &d0 + &cd * &b0;
     let e = &d1 + &cd * &b1;
@@ -517,8 +702,9 @@ pub fn linearise(
     let d = &d0 + &c * &b1;
 
     let ct_shift: Vec<bool> = (0..n).map(|i| (0..na).any(|j| b1[(i, j)] != 0.0)).collect();
-    let states = state_signals(model, &ct_shift);
-    let inputs = model
+    let mut states = state_signals(model, &ct_shift);
+    states.truncate(n);
+    let mut inputs: Vec<Signal> = model
         .axles
         .iter()
         .map(|a| {
@@ -529,6 +715,14 @@ pub fn linearise(
             )
         })
         .collect();
+    for &(c, _) in &port_rows {
+        let name = &model.conductors[c].name;
+        inputs.push(Signal::new(
+            format!("w_port_{name}"),
+            "Pa",
+            format!("pressure added to the drive of conductor {name} (port of the exact line impedance)"),
+        ));
+    }
     let outputs_sig = rows.into_iter().map(|r| r.0).collect();
     let ss = StateSpace::new(a, b, c, d, Some(e), states, inputs, outputs_sig)?;
     Ok(Linearisation {
@@ -536,6 +730,7 @@ pub fn linearise(
         second_order: so,
         valve: valve.clone(),
         b_velocity: b1,
+        ports,
     })
 }
 
@@ -593,6 +788,21 @@ pub fn state_signals(model: &Model, shifted: &[bool]) -> Vec<Signal> {
             "m^3/s",
             format!("flow through conductor {}", cd.name),
         ));
+    }
+    for &c in &lay.unsteady {
+        let cd = &model.conductors[c];
+        for (i, (rate, m)) in cd.law.weighting_terms().iter().enumerate() {
+            s.push(Signal::new(
+                format!("y_{}_{}", cd.name, i + 1),
+                "m^3/s",
+                format!(
+                    "unsteady-friction state {} of conductor {} (weighting term: rate {rate:.4e} 1/s, weight {m:.4e}; \
+                     adds (R_c/2) y to the line's pressure drop)",
+                    i + 1,
+                    cd.name
+                ),
+            ));
+        }
     }
     for (sig, &sh) in s.iter_mut().zip(shifted) {
         if sh {

@@ -147,6 +147,22 @@ fn jacobian_matches_central_differences_for_a_tridem_with_two_conductors() {
 }
 
 #[test]
+fn jacobian_matches_central_differences_with_every_conductor_law() {
+    // MODEL.md §3.5a: all-regime friction (slope R_c at zero flow) with each
+    // dynamics, on top of every other option; the weighting-function states
+    // of `unsteady` are states of both the rhs and the linear model.
+    use hps_model::{ConductorDynamics as D, ConductorFriction as F};
+    for friction in [F::Laminar, F::AllRegime] {
+        for dynamics in [D::QuasiSteady, D::Inertance, D::Unsteady] {
+            let v = everything_on(paper()).with_conductor_law(Some(friction), Some(dynamics));
+            check_jacobian(&v);
+            check_jacobian(&paper().with_conductor_law(Some(friction), Some(dynamics)));
+            check_jacobian(&tridem().with_conductor_law(Some(friction), Some(dynamics)));
+        }
+    }
+}
+
+#[test]
 fn a_is_non_singular_and_connected_dc_gains_vanish() {
     for v in [paper(), paper().unconnected(), tridem()] {
         let model = Model::new(&v).unwrap();

@@ -1,15 +1,19 @@
 //! The hps vehicle model: the vehicle description read from JSON
-//! ([`vehicle`]), the valve law ([`valve`]) and the compiled nonlinear model
+//! ([`vehicle`]), the valve law ([`valve`]), the conductor law ([`conductor`], with
+//! Womersley's line impedance in [`womersley`]) and the compiled nonlinear model
 //! with its state layout and right-hand side ([`model`]).
 //!
 //! Physics: `shared/MODEL.md` §1–3.7. Everything is SI. This crate does no
 //! file or terminal IO: the CLI reads the file and hands the text over.
 
+pub mod conductor;
 pub mod model;
 pub mod statics;
 pub mod valve;
 pub mod vehicle;
+pub mod womersley;
 
+pub use conductor::{ConductorLaw, Dynamics as ConductorDynamics, Friction as ConductorFriction};
 pub use model::{
     AxleParams, ConductorParams, Internals, Model, ModelError, StateLayout, UnitParams,
 };

@@ -6,6 +6,7 @@
 //! zero road input is the equilibrium. Absolute quantities (gas pressure,
 //! tyre force for lift-off) are rebuilt from the static values.
 
+use crate::conductor::ConductorLaw;
 use crate::valve::ValveLaw;
 use crate::vehicle::{Vehicle, VehicleError};
 use crate::{G, P_ATM};
@@ -99,21 +100,29 @@ pub struct ConductorParams {
     pub length: f64,
     /// Hagen–Poiseuille conductance G_c = π d⁴ / (128 μ L), m³/(s Pa).
     pub conductance: f64,
-    /// Line inertance ρ L / (π d²/4), Pa s²/m³ (0 when the option is off).
+    /// Line inertance ρ L / (π d²/4) the dynamics uses, Pa s²/m³ (0 when quasi-steady).
     pub inertance: f64,
-    /// True when the flow q_c is a state: inertance on, or a floating piston
-    /// with mass at either end (its inertia makes the flow differential).
+    /// True when the flow q_c is a state: inertance or unsteady dynamics, or a
+    /// floating piston with mass at either end (its inertia makes the flow differential).
     pub flow_state: bool,
+    /// The pressure-drop law with its dynamics and linearisations.
+    pub law: ConductorLaw,
 }
 
-/// Where each quantity sits in the state vector (MODEL.md §3.6):
-/// `[z, θ, z_u(n), V_c(n_c), ż, θ̇, ż_u(n), q_c(flow-state conductors)]`.
+/// Where each quantity sits in the state vector (MODEL.md §3.6, §3.5a):
+/// `[z, θ, z_u(n), V_c(n_c), ż, θ̇, ż_u(n), q_c(flow-state conductors),
+///   y(unsteady conductors × weighting terms)]`.
 #[derive(Clone, Debug)]
 pub struct StateLayout {
     pub n_axles: usize,
     pub n_conductors: usize,
     /// Conductors whose flow is a state, in conductor order.
     pub flow_states: Vec<usize>,
+    /// Conductors with unsteady friction, in conductor order; each carries
+    /// `n_terms` weighting-function states (all flow states too).
+    pub unsteady: Vec<usize>,
+    /// Weighting-function terms per unsteady conductor.
+    pub n_terms: usize,
 }
 
 impl StateLayout {
@@ -130,7 +139,22 @@ impl StateLayout {
         self.n_mech() + self.flow_states.len()
     }
     pub fn len(&self) -> usize {
+        self.n_coords() + self.n_velocities() + self.n_weighting()
+    }
+    /// Number of weighting-function states (unsteady friction).
+    pub fn n_weighting(&self) -> usize {
+        self.unsteady.len() * self.n_terms
+    }
+    /// Index of the first weighting-function state.
+    pub fn first_weighting(&self) -> usize {
         self.n_coords() + self.n_velocities()
+    }
+    /// Index of weighting-function state `term` of conductor `conductor`, if unsteady.
+    pub fn weighting(&self, conductor: usize, term: usize) -> Option<usize> {
+        self.unsteady
+            .iter()
+            .position(|&c| c == conductor)
+            .map(|k| self.first_weighting() + k * self.n_terms + term)
     }
     pub fn is_empty(&self) -> bool {
         false
@@ -152,6 +176,10 @@ impl StateLayout {
     /// that of the mechanical states (used for tolerances and steps).
     pub fn is_volume(&self, i: usize) -> bool {
         (i >= self.n_mech() && i < self.n_coords()) || i >= self.n_coords() + self.n_mech()
+    }
+    /// True for a weighting-function state (m³/s, like a flow).
+    pub fn is_weighting(&self, i: usize) -> bool {
+        i >= self.first_weighting() && i < self.len()
     }
     pub fn flow(&self, conductor: usize) -> Option<usize> {
         self.flow_states
@@ -217,6 +245,8 @@ pub struct Internals {
     pub lifted_off: Vec<bool>,
     /// Flow per conductor from `from` to `to`, m³/s.
     pub conductor_flow: Vec<f64>,
+    /// Unsteady-friction pressure `(R_c/2) Σ y_i` per conductor, Pa (0 unless unsteady).
+    pub unsteady_dp: Vec<f64>,
     /// Valve-flow rate of change per unit (only where a floating piston has mass), m³/s².
     valve_flow_rate: Vec<f64>,
     /// Generalised accelerations (n_mech + flow states).
@@ -316,21 +346,27 @@ impl Model {
                     pb,
                 });
             }
-            let d = c.diameter_m;
-            let inertance = if c.inertance {
-                rho * c.length_m / (std::f64::consts::PI * d * d / 4.0)
-            } else {
-                0.0
-            };
+            let law = ConductorLaw::new(
+                c.friction,
+                c.effective_dynamics(),
+                c.diameter_m,
+                c.length_m,
+                c.minor_loss_coefficient,
+                rho,
+                mu,
+            );
             conductors.push(ConductorParams {
                 name: c.name.clone(),
                 from,
                 to,
-                diameter: d,
+                diameter: c.diameter_m,
                 length: c.length_m,
-                conductance: std::f64::consts::PI * d.powi(4) / (128.0 * mu * c.length_m),
-                inertance,
-                flow_state: c.inertance || units[from].fp_mass > 0.0 || units[to].fp_mass > 0.0,
+                conductance: law.conductance(),
+                inertance: law.inertance(),
+                flow_state: law.has_flow_state()
+                    || units[from].fp_mass > 0.0
+                    || units[to].fp_mass > 0.0,
+                law,
             });
         }
         let layout = StateLayout {
@@ -339,6 +375,10 @@ impl Model {
             flow_states: (0..conductors.len())
                 .filter(|&c| conductors[c].flow_state)
                 .collect(),
+            unsteady: (0..conductors.len())
+                .filter(|&c| conductors[c].law.n_weighting_states() > 0)
+                .collect(),
+            n_terms: crate::womersley::WEIGHTING_TERMS.len(),
         };
         let coupled_inertia = units.iter().any(|u| u.fp_mass > 0.0);
         Ok(Model {
@@ -379,7 +419,18 @@ impl Model {
 
     /// Reynolds number of a conductor flow `q` (m³/s), dimensionless.
     pub fn reynolds(&self, c: usize, q: f64) -> f64 {
-        4.0 * self.rho * q.abs() / (std::f64::consts::PI * self.conductors[c].diameter * self.mu)
+        self.conductors[c].law.reynolds(q)
+    }
+
+    /// The unsteady-friction pressure `(R_c/2) Σ y_i` of conductor `c` at state `x`, Pa.
+    pub fn unsteady_pressure(&self, c: usize, x: &[f64]) -> f64 {
+        let lay = &self.layout;
+        match lay.weighting(c, 0) {
+            None => 0.0,
+            Some(k0) => {
+                0.5 * self.conductors[c].law.r_c * x[k0..k0 + lay.n_terms].iter().sum::<f64>()
+            }
+        }
     }
 
     /// A workspace sized for this model (reuse it across calls: no allocation
@@ -397,6 +448,7 @@ impl Model {
             tyre_force: vec![0.0; self.axles.len()],
             lifted_off: vec![false; self.axles.len()],
             conductor_flow: vec![0.0; nc],
+            unsteady_dp: vec![0.0; nc],
             valve_flow_rate: vec![0.0; n],
             acc: vec![0.0; self.layout.n_velocities()],
             guess: vec![0.0; nc],
@@ -450,6 +502,9 @@ impl Model {
         for (k, &c) in lay.flow_states.iter().enumerate() {
             ws.conductor_flow[c] = x[nq + nm + k];
         }
+        for c in 0..self.conductors.len() {
+            ws.unsteady_dp[c] = self.unsteady_pressure(c, x);
+        }
         self.solve_algebraic_flows(ws);
         for (ui, up) in self.units.iter().enumerate() {
             let mut q = up.area * ws.stroke_rate[ui];
@@ -493,7 +548,17 @@ impl Model {
         for c in 0..self.conductors.len() {
             dx[lay.volume(c)] = ws.conductor_flow[c];
         }
-        dx[nq..].copy_from_slice(&ws.acc);
+        let nv = lay.n_velocities();
+        dx[nq..nq + nv].copy_from_slice(&ws.acc);
+        // Weighting-function states: ẏ_i = −(n_i ν/r²) y_i + m_i q̇.
+        for &c in &lay.unsteady {
+            let k_flow = lay.flow(c).expect("unsteady conductors carry a flow state");
+            let qdot = dx[k_flow];
+            let k0 = lay.weighting(c, 0).expect("unsteady");
+            for (i, &(rate, m)) in self.conductors[c].law.weighting_terms().iter().enumerate() {
+                dx[k0 + i] = -rate * x[k0 + i] + m * qdot;
+            }
+        }
         Ok(())
     }
 
@@ -519,7 +584,10 @@ impl Model {
         }
         for (k, &c) in self.layout.flow_states.iter().enumerate() {
             let cd = &self.conductors[c];
-            ws.acc[nm + k] = ws.p1[cd.from] - ws.p1[cd.to] - ws.conductor_flow[c] / cd.conductance;
+            ws.acc[nm + k] = ws.p1[cd.from]
+                - ws.p1[cd.to]
+                - cd.law.pressure_drop(ws.conductor_flow[c])
+                - ws.unsteady_dp[c];
         }
     }
 
@@ -588,10 +656,12 @@ impl Model {
         Ok(())
     }
 
-    /// Solves the conductor equations `q_c / G_c = P1_from − P1_to` for the
-    /// conductors without a flow state (MODEL.md §3.6). The residual is the
-    /// gradient of a strictly convex potential with curvature at least
-    /// `1/G_c + R_lam,from + R_lam,to`, so Newton with a monotone bracket
+    /// Solves the conductor equations `Δp_c(q_c) = P1_from − P1_to` for the
+    /// conductors without a flow state (MODEL.md §3.6), with the conductor's
+    /// quasi-steady law (laminar or all-regime, both odd and strictly
+    /// increasing with secant at least `R_c`). The residual is the gradient of
+    /// a strictly convex potential with secant at least
+    /// `R_c + R_lam,from + R_lam,to`, so Newton with a monotone bracket
     /// (one unknown) or a backtracking line search (several) always converges.
     fn solve_algebraic_flows(&self, ws: &mut Internals) {
         let nc = self.conductors.len();
@@ -620,12 +690,13 @@ impl Model {
             );
             let (vi, vj) = (&self.units[i].valve, &self.units[j].valve);
             // g(q) increasing; q leaves unit i (its valve flow falls) and enters j.
+            let law = &cd.law;
             let g = |q: f64| {
-                q / cd.conductance - (pi + vi.pressure_drop(ai - q))
+                law.pressure_drop(q) - (pi + vi.pressure_drop(ai - q))
                     + (pj + vj.pressure_drop(aj + q))
             };
-            let dg = |q: f64| 1.0 / cd.conductance + vi.slope(ai - q) + vj.slope(aj + q);
-            let s_min = 1.0 / cd.conductance + vi.min_slope() + vj.min_slope();
+            let dg = |q: f64| law.slope(q) + vi.slope(ai - q) + vj.slope(aj + q);
+            let s_min = law.min_secant() + vi.min_slope() + vj.min_slope();
             ws.conductor_flow[c] = monotone_root(g, dg, s_min, ws.guess[c]);
             ws.guess[c] = ws.conductor_flow[c];
             return;
@@ -668,7 +739,7 @@ impl Model {
             let qv = flows(q);
             let mut phi = 0.0;
             for (k, &c) in alg.iter().enumerate() {
-                phi += q[k] * q[k] / (2.0 * self.conductors[c].conductance);
+                phi += self.conductors[c].law.potential(q[k]);
                 phi -= q[k]
                     * (0..units)
                         .map(|u| self.incidence(u, c) * pbase[u])
@@ -684,13 +755,14 @@ impl Model {
             let mut grad = faer::Mat::<f64>::zeros(n, 1);
             let mut hess = faer::Mat::<f64>::zeros(n, n);
             for (a, &ca) in alg.iter().enumerate() {
-                let mut r = q[a] / self.conductors[ca].conductance;
+                let law = &self.conductors[ca].law;
+                let mut r = law.pressure_drop(q[a]);
                 for u in 0..units {
                     r -= self.incidence(u, ca)
                         * (pbase[u] + self.units[u].valve.pressure_drop(qv[u]));
                 }
                 grad[(a, 0)] = r;
-                hess[(a, a)] += 1.0 / self.conductors[ca].conductance;
+                hess[(a, a)] += law.slope(q[a]);
                 for (b, &cb) in alg.iter().enumerate() {
                     for u in 0..units {
                         hess[(a, b)] += self.incidence(u, ca)

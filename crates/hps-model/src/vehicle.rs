@@ -7,6 +7,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::conductor::{Dynamics as ConductorDynamics, Friction as ConductorFriction};
+
 /// A whole vehicle side (pitch-plane model), as in the JSON file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -153,9 +155,39 @@ pub struct Conductor {
     pub diameter_m: f64,
     /// Length, m.
     pub length_m: f64,
-    /// Include the line inertance ρL/(πd²/4) (one more state). Off in the paper.
+    /// Include the line inertance ρL/(πd²/4) (one more state). Off in the
+    /// paper. Kept for older files: `true` means `dynamics = "inertance"`
+    /// unless `dynamics` says more (`"unsteady"` includes the inertance).
     #[serde(default)]
     pub inertance: bool,
+    /// Friction regime of the quasi-steady law: `"laminar"` (Hagen–Poiseuille,
+    /// the paper) or `"all-regime"` (Churchill 1977 plus minor losses).
+    #[serde(default)]
+    pub friction: ConductorFriction,
+    /// Sum of minor-loss coefficients K (entrance 0.5 + exit 1.0 for a
+    /// sharp-edged line between two chambers, Idelchik), dimensionless; used
+    /// by `"all-regime"` friction only. Default 1.5.
+    #[serde(default = "default_minor_loss")]
+    pub minor_loss_coefficient: f64,
+    /// Line dynamics: `"quasi-steady"` (the paper), `"inertance"` or
+    /// `"unsteady"` (frequency-dependent friction). Absent: from `inertance`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dynamics: Option<ConductorDynamics>,
+}
+
+fn default_minor_loss() -> f64 {
+    1.5
+}
+
+impl Conductor {
+    /// The dynamics in effect (`dynamics`, else `inertance`).
+    pub fn effective_dynamics(&self) -> ConductorDynamics {
+        match self.dynamics {
+            Some(d) => d,
+            None if self.inertance => ConductorDynamics::Inertance,
+            None => ConductorDynamics::QuasiSteady,
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -267,11 +299,33 @@ impl Vehicle {
         Ok(v)
     }
 
-    /// The same vehicle with conductor inertance switched on or off everywhere.
+    /// The same vehicle with conductor inertance switched on or off everywhere
+    /// (on: `dynamics = "inertance"`; off: `"quasi-steady"`).
     pub fn with_inertance(&self, on: bool) -> Vehicle {
         let mut v = self.clone();
         for c in &mut v.conductors {
             c.inertance = on;
+            c.dynamics = None;
+        }
+        v
+    }
+
+    /// The same vehicle with every conductor's friction regime and/or
+    /// dynamics replaced (`None`: keep each conductor's own).
+    pub fn with_conductor_law(
+        &self,
+        friction: Option<ConductorFriction>,
+        dynamics: Option<ConductorDynamics>,
+    ) -> Vehicle {
+        let mut v = self.clone();
+        for c in &mut v.conductors {
+            if let Some(f) = friction {
+                c.friction = f;
+            }
+            if let Some(d) = dynamics {
+                c.inertance = d != ConductorDynamics::QuasiSteady;
+                c.dynamics = Some(d);
+            }
         }
         v
     }
@@ -442,6 +496,18 @@ impl Vehicle {
             }
             positive(f("diameter_m"), c.diameter_m, "m")?;
             positive(f("length_m"), c.length_m, "m")?;
+            non_negative(
+                f("minor_loss_coefficient"),
+                c.minor_loss_coefficient,
+                "(dimensionless, e.g. 1.5 for entrance + exit)",
+            )?;
+            if c.inertance && c.dynamics == Some(ConductorDynamics::QuasiSteady) {
+                return Err(bad(
+                    f("dynamics"),
+                    "quasi-steady",
+                    "\"inertance\" or \"unsteady\" when `inertance` is true (or set `inertance` to false)",
+                ));
+            }
         }
         for (i, g) in self.groups.iter().enumerate() {
             if g.axles.len() < 2 {

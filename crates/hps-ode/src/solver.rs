@@ -187,6 +187,7 @@ where
     if !eval(system, t, &w.y, &mut w.k1, &mut stats)? {
         return Err(IntegrationError::NonFiniteDerivative { t });
     }
+    system.accepted(t, &w.y, &w.k1);
     if observer.start(t0, &w.y) == Control::Stop {
         return Ok(w.finish(Status::StoppedByObserver, t, stats, 0.0));
     }
@@ -271,6 +272,7 @@ where
             if control == Control::Stop {
                 return Ok(w.finish(Status::StoppedByObserver, t, stats, last_step));
             }
+            system.accepted(t, &w.y, &w.k1);
             if rejected_last {
                 // Do not grow right after a rejection (Hairer).
                 h_new = h_new.min(h);
@@ -286,6 +288,7 @@ where
                 if !eval(system, t, &w.y, &mut w.k1, &mut stats)? {
                     return Err(IntegrationError::NonFiniteDerivative { t });
                 }
+                system.accepted(t, &w.y, &w.k1);
                 (seg_end, seg_is_breakpoint) = next_segment(t);
                 facold = 1e-4;
                 let h_init = initial_step(system, t, t_end, &mut w, settings, &mut stats)?;

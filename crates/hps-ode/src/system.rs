@@ -27,6 +27,18 @@ pub trait OdeSystem {
     /// (return its right-hand value at `t_b`), at the cost of a few rejected
     /// steps before it.
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), Self::Error>;
+
+    /// Called whenever the integrator holds a new accepted point `(t, y)` with
+    /// its derivative `dy = f(t, y)`: after the first evaluation, after every
+    /// accepted step (after the observer has seen the step) and after the
+    /// restart at a breakpoint. Trial stages between two calls all start from
+    /// the last point given here. A system may keep auxiliary states that it
+    /// advances exactly from one accepted point to the next (for example
+    /// stiff linear filters driven by a state), updating them here. The
+    /// default does nothing.
+    fn accepted(&mut self, t: f64, y: &[f64], dy: &[f64]) {
+        let _ = (t, y, dy);
+    }
 }
 
 impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
@@ -38,5 +50,9 @@ impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
 
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), Self::Error> {
         (**self).rhs(t, y, dy)
+    }
+
+    fn accepted(&mut self, t: f64, y: &[f64], dy: &[f64]) {
+        (**self).accepted(t, y, dy)
     }
 }

@@ -9,4 +9,5 @@
 //! volume left. Nothing is clipped silently.
 
 mod run;
+mod weighting;
 pub use run::*;

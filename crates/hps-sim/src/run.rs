@@ -10,6 +10,8 @@ use hps_ode::{
 };
 use hps_road::{AxleInputs, RoadInput, RoadProfile, Speed, SpeedBump};
 
+use crate::weighting::Weighting;
+
 /// Laminar-to-turbulent Reynolds number above which the Hagen–Poiseuille
 /// conductor law no longer holds (MODEL.md §3.5).
 pub const REYNOLDS_LIMIT: f64 = 2300.0;
@@ -196,9 +198,36 @@ struct Driven<'a, R> {
     inputs: Vec<RoadInput>,
     zr: Vec<f64>,
     zr_dot: Vec<f64>,
+    /// The unsteady-friction states, stepped exactly outside the ODE
+    /// (shared with the recorder, which reads them between accepted points).
+    weighting: Rc<RefCell<Weighting>>,
+    /// The model's full state and derivative (ODE state + weighting states).
+    full: Vec<f64>,
+    dfull: Vec<f64>,
 }
 
-impl<R: RoadProfile> Driven<'_, R> {
+impl<'a, R: RoadProfile> Driven<'a, R> {
+    fn new(
+        model: &'a Model,
+        road: &'a AxleInputs<R>,
+        ws: Rc<RefCell<Internals>>,
+        weighting: Rc<RefCell<Weighting>>,
+    ) -> Self {
+        let na = model.axles.len();
+        let n = model.n_states();
+        Driven {
+            model,
+            road,
+            ws,
+            inputs: vec![RoadInput::default(); na],
+            zr: vec![0.0; na],
+            zr_dot: vec![0.0; na],
+            weighting,
+            full: vec![0.0; n],
+            dfull: vec![0.0; n],
+        }
+    }
+
     fn eval(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
         self.road
             .inputs_into(t, &mut self.inputs)
@@ -207,15 +236,36 @@ impl<R: RoadProfile> Driven<'_, R> {
             self.zr[i] = r.height;
             self.zr_dot[i] = r.velocity;
         }
-        self.model
-            .rhs(x, &self.zr, &self.zr_dot, &mut self.ws.borrow_mut(), dx)
+        let n_ode = x.len();
+        if n_ode == self.full.len() {
+            self.full.copy_from_slice(x);
+            return self
+                .model
+                .rhs(x, &self.zr, &self.zr_dot, &mut self.ws.borrow_mut(), dx);
+        }
+        self.full[..n_ode].copy_from_slice(x);
+        self.weighting
+            .borrow()
+            .states_at(t, x, &mut self.full[n_ode..]);
+        self.model.rhs(
+            &self.full,
+            &self.zr,
+            &self.zr_dot,
+            &mut self.ws.borrow_mut(),
+            &mut self.dfull,
+        )?;
+        dx.copy_from_slice(&self.dfull[..n_ode]);
+        Ok(())
     }
 }
 
 impl<R: RoadProfile> hps_ode::OdeSystem for Driven<'_, R> {
     type Error = ModelError;
     fn dim(&self) -> usize {
-        self.model.n_states()
+        self.model.n_states() - self.weighting.borrow().len()
+    }
+    fn accepted(&mut self, t: f64, y: &[f64], dy: &[f64]) {
+        self.weighting.borrow_mut().advance(t, y, dy);
     }
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
         match self.eval(t, x, dx) {
@@ -337,7 +387,7 @@ impl<R: RoadProfile> Recorder<'_, R> {
             h.conductor_flow[c].push(*q);
             h.reynolds[c].push(m.reynolds(c, *q));
         }
-        h.state.push(x.to_vec());
+        h.state.push(self.sys.full.clone());
     }
 }
 
@@ -426,8 +476,10 @@ pub fn simulate<R: RoadProfile>(
             expected: "one road input per axle",
         });
     }
-    let n = model.n_states();
-    let atol = state_atol(model, settings.atol);
+    let weighting = Rc::new(RefCell::new(Weighting::new(model)));
+    let n = model.n_states() - weighting.borrow().len();
+    let mut atol = state_atol(model, settings.atol);
+    atol.truncate(n);
     let ode = Settings {
         rtol: Tolerance::Scalar(settings.rtol),
         atol: Tolerance::PerComponent(atol),
@@ -441,14 +493,12 @@ pub fn simulate<R: RoadProfile>(
     let chans = |k: usize| vec![Vec::with_capacity(n_samples); k];
     let last = Rc::new(RefCell::new(model.workspace()));
     let mut rec = Recorder {
-        sys: Driven {
+        sys: Driven::new(
             model,
             road,
-            ws: Rc::new(RefCell::new(model.workspace())),
-            inputs: vec![RoadInput::default(); na],
-            zr: vec![0.0; na],
-            zr_dot: vec![0.0; na],
-        },
+            Rc::new(RefCell::new(model.workspace())),
+            Rc::clone(&weighting),
+        ),
         last: Rc::clone(&last),
         settings,
         next_sample: 0,
@@ -486,16 +536,9 @@ pub fn simulate<R: RoadProfile>(
         t_end,
     };
     let breakpoints = road.breakpoints(0.0, t_end);
-    let x0 = model.equilibrium();
-    let mut sys = Driven {
-        model,
-        road,
-        ws: last,
-        inputs: vec![RoadInput::default(); na],
-        zr: vec![0.0; na],
-        zr_dot: vec![0.0; na],
-    };
-    let outcome = integrate(&mut sys, 0.0, &x0, t_end, &breakpoints, &ode, &mut rec);
+    let x0 = &model.equilibrium()[..n];
+    let mut sys = Driven::new(model, road, last, weighting);
+    let outcome = integrate(&mut sys, 0.0, x0, t_end, &breakpoints, &ode, &mut rec);
     let status = match outcome {
         Ok(o) => {
             rec.summary.steps_accepted = o.stats.accepted;

@@ -201,3 +201,93 @@ fn moderate_sine_matches_the_harmonic_frf_at_the_run_s_flow_amplitudes() {
         }
     }
 }
+
+/// The exact-impedance (Womersley) frequency response of the tangent model:
+/// the inertance-form linearisation with one port per unsteady conductor
+/// (`linearise_ports`), closed here by a dense scalar solve per frequency,
+/// `G = G_yu − G_yw δ (1 + G_qw δ)⁻¹ G_qu`, `δ = Z(jω) − R_c − jω I_c`
+/// (independent of hps-frf's port closure).
+fn exact_z_tangent_frf(m: &Model, w: f64) -> faer::Mat<num_complex::Complex64> {
+    let lin = hps_linear::linearise_ports(
+        m,
+        &ValveLinearisation::Tangent,
+        OutputSet::tyre_forces_only(),
+    )
+    .unwrap();
+    assert_eq!(lin.ports.len(), 1);
+    let port = lin.ports[0];
+    let g = frf(&lin.state_space, w);
+    let delta = m.conductors[port.conductor].law.unsteady_excess(w);
+    let na = m.axles.len();
+    let k = delta / (1.0 + g[(port.output, port.input)] * delta);
+    faer::Mat::from_fn(na, na, |i, j| {
+        g[(i, j)] - g[(i, port.input)] * k * g[(port.output, j)]
+    })
+}
+
+/// Unsteady conductor friction in the time domain (fitted weighting states,
+/// stepped exactly outside the integrator) against the exact Womersley
+/// impedance in the frequency domain (MODEL.md §3.5a; the spec's tolerance
+/// 2 % at 1, 5 and 10 Hz). A 1 nm travelling sine keeps every valve in its
+/// tangent regime even at 10 Hz, next to the front hop (ζ 0.006; at 10 nm
+/// the front valve's turbulent term costs F 1.9 %, see
+/// `tiny_sine_matches_the_tangent_frf`), so what remains is the fit of the
+/// weighting function and the stepping of its states. d = 10 mm has the
+/// stiffest terms (rates up to ~1e4 1/s). Measured: ≤ 1.3e-3 on the
+/// connected axles M and R, ≤ 1.9e-3 on F at 10 Hz.
+#[test]
+fn unsteady_friction_run_matches_the_exact_impedance_frf() {
+    use hps_model::ConductorDynamics;
+    let amp = 1e-9;
+    let settings = SimSettings {
+        rtol: 1e-9,
+        atol: 1e-6 * amp,
+        sample_rate_hz: 400.0,
+        ..SimSettings::default()
+    };
+    for d in [0.01, 0.02] {
+        let v = crate::common::paper()
+            .with_conductor_diameter(d)
+            .unwrap()
+            .with_conductor_law(None, Some(ConductorDynamics::Unsteady));
+        let m = Model::new(&v).unwrap();
+        let fitted = linearise(
+            &m,
+            &ValveLinearisation::Tangent,
+            OutputSet::tyre_forces_only(),
+        )
+        .unwrap();
+        // Free-response basis of the run: the fitted model's slow modes (the
+        // fast weighting terms have died out before the fit window).
+        let modes: Vec<_> = upper_eigenvalues(&fitted.state_space)
+            .into_iter()
+            .filter(|l| l.re > -60.0)
+            .collect();
+        for f in [1.0, 5.0, 10.0] {
+            let w = 2.0 * PI * f;
+            let (road, u, t_full) = sine_road(&m, amp, f, SPEED, 0.5);
+            let r = simulate(&m, &road, t_full + 3.0, &settings, &mut |_| {}).unwrap();
+            assert_eq!(r.status, RunStatus::Finished);
+            let expected = response(&exact_z_tangent_frf(&m, w), &u);
+            for (i, ax) in m.axles.iter().enumerate() {
+                let (y, _) = fit(
+                    &r.histories.time,
+                    &r.histories.tyre_force[i],
+                    t_full,
+                    w,
+                    &[1.0],
+                    &modes,
+                );
+                let e = expected[i];
+                let err = (y / e - 1.0).norm();
+                println!(
+                    "d = {d} m, {f} Hz, {}: |Y| {:.4e} N, |G u| {:.4e} N, |Y/Gu − 1| {err:.2e}",
+                    ax.name,
+                    y.norm(),
+                    e.norm()
+                );
+                assert!(err <= 0.02, "d = {d}, {f} Hz, axle {}: {err:e}", ax.name);
+            }
+        }
+    }
+}
