@@ -75,6 +75,50 @@ pub enum FrfError {
     /// An option has an invalid value.
     #[error("option {name} = {value} must be positive (not NaN)")]
     Option { name: &'static str, value: f64 },
+    /// A port's input index does not exist in the model.
+    #[error("port {port}: input index {input} is out of range (the model has {n_inputs} inputs)")]
+    PortInputOutOfRange {
+        port: usize,
+        input: usize,
+        n_inputs: usize,
+    },
+    /// A port's output index does not exist in the model.
+    #[error(
+        "port {port}: output index {output} is out of range (the model has {n_outputs} outputs)"
+    )]
+    PortOutputOutOfRange {
+        port: usize,
+        output: usize,
+        n_outputs: usize,
+    },
+    /// Two ports use the same model input.
+    #[error("input index {input} is used by port {first} and again by port {second}")]
+    PortInputReused {
+        input: usize,
+        first: usize,
+        second: usize,
+    },
+    /// Two ports use the same model output.
+    #[error("output index {output} is used by port {first} and again by port {second}")]
+    PortOutputReused {
+        output: usize,
+        first: usize,
+        second: usize,
+    },
+    /// A port impedance `δ(ω)` returned NaN or an infinity.
+    #[error("port {port}: δ(ω) at ω = {omega} rad/s is not finite: {re} + {im}j")]
+    PortDeltaNotFinite {
+        port: usize,
+        omega: f64,
+        re: f64,
+        im: f64,
+    },
+    /// `I + G_qw Δ` is singular (or the closed response overflows) at this
+    /// frequency: the closed loop has a pole on the imaginary axis there.
+    /// `port` is the elimination column (port index) with the failing or
+    /// smallest pivot.
+    #[error("the port loop I + G_qw Δ is singular at ω = {omega} rad/s (pivot of port {port})")]
+    PortLoopSingular { omega: f64, port: usize },
     /// One model of a batch failed (see [`crate::sweep_many`]).
     #[error("model {index}: {source}")]
     InModel { index: usize, source: Box<FrfError> },

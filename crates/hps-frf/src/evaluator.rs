@@ -1,7 +1,8 @@
 //! The reusable frequency-response evaluator: picks the cheapest method that
 //! is accurate for the model (modal, then Hessenberg, then dense LU), verifies
 //! it against a dense complex LU solve, and evaluates
-//! `G(jω) = C (jωI − A)⁻¹ B + D + jωE` at any frequency.
+//! `G(jω) = C (jωI − A)⁻¹ B + D + jωE` at any frequency, optionally with
+//! ports closed by frequency-dependent impedances (see [`crate::ports`]).
 
 use std::fmt;
 
@@ -14,6 +15,7 @@ use crate::grid::FrequencyGrid;
 use crate::hessenberg::{HessenbergKernel, HessenbergScratch};
 use crate::modal::{ModalFailure, ModalKernel, ModalScratch};
 use crate::poles::light_modes;
+use crate::ports::{ClosedPorts, PortClosure, PortScratch};
 
 /// Below this fraction of the natural scale `‖C‖‖X‖ + ‖D + jωE‖`, a response
 /// is compared absolutely rather than relatively (it is a near-cancellation,
@@ -69,10 +71,13 @@ pub enum Rejection {
     Disagrees { omega: f64, rel_error: f64 },
 }
 
-/// What was checked before a method was accepted.
+/// What was checked before a method was accepted. With ports closed
+/// ([`FrfEvaluator::with_ports`]) the method choice and its checks are those
+/// of the rational kernel of the augmented model (ports included), and
+/// [`Verification::closed_ports`] is nonzero.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Verification {
-    /// The method used.
+    /// The method used (for the rational kernel).
     pub method: FrfMethod,
     /// Frequencies at which the method was compared with a dense complex LU
     /// solve, rad/s (empty for [`FrfMethod::Dense`], which is the reference).
@@ -90,6 +95,14 @@ pub struct Verification {
     pub eigenvector_condition: Option<f64>,
     /// The methods tried before, each with the reason it was not used.
     pub rejected: Vec<(FrfMethod, Rejection)>,
+    /// How many ports were closed by their exact impedance `δ_k(ω)` (0 for
+    /// a plain rational response).
+    pub closed_ports: usize,
+    /// Largest condition number `(1 + ‖G_qw Δ‖₁) ‖(I + G_qw Δ)⁻¹‖₁` of the
+    /// port loop at the check frequencies (the closed response is about this
+    /// much less accurate than the rational kernel; infinite if the loop was
+    /// singular there, 0 without ports), -.
+    pub port_loop_condition: f64,
 }
 
 /// Settings of the method choice. Defaults: start with the modal method,
@@ -148,10 +161,14 @@ enum Kernel {
 /// evaluations do not allocate.
 #[derive(Clone, Debug, Default)]
 pub struct FrfScratch {
-    /// The last response, p × m row-major.
+    /// The last response, p × m row-major (with ports: the closed response).
     pub(crate) g: Vec<c64>,
+    /// With ports: the rational response of the augmented model,
+    /// (p + k) × (m + k) row-major.
+    full: Vec<c64>,
     modal: ModalScratch,
     hessenberg: HessenbergScratch,
+    port: PortScratch,
 }
 
 /// A model prepared for cheap repeated evaluation of
@@ -160,19 +177,29 @@ pub struct FrfScratch {
 /// Built once per model (one O(n³) reduction plus a few O(n³) dense checks),
 /// then each evaluation costs O(n·p·m) (modal) or O(n²·m) (Hessenberg).
 /// It is `Sync`: share it between threads, one [`FrfScratch`] per thread.
+///
+/// Built with a [`PortClosure`] ([`FrfEvaluator::with_ports`],
+/// [`FrfEvaluator::for_grid_with_ports`]) it evaluates the closed model
+/// `G_yu − G_yw Δ (I + G_qw Δ)⁻¹ G_qu` instead (see [`crate::ports`]): the
+/// port inputs and outputs are removed from [`FrfEvaluator::inputs`] and
+/// [`FrfEvaluator::outputs`], the other signals keep their order.
 #[derive(Clone, Debug)]
 pub struct FrfEvaluator {
     kernel: Kernel,
+    /// Outputs and inputs of the rational kernel (ports included).
     n_outputs: usize,
     n_inputs: usize,
     /// `D`, p × m row-major, in the unit of the response.
     d: Vec<f64>,
     /// `E`, p × m row-major, response unit times s.
     e: Vec<f64>,
+    /// The signals of the evaluated response (without the ports).
     outputs: Vec<Signal>,
     inputs: Vec<Signal>,
     poles: Vec<c64>,
     verification: Verification,
+    /// The ports closed after the rational kernel, if any.
+    ports: Option<ClosedPorts>,
 }
 
 impl FrfEvaluator {
@@ -196,6 +223,70 @@ impl FrfEvaluator {
         options: &FrfOptions,
     ) -> Result<Self, FrfError> {
         Self::build(model, options, Some(grid))
+    }
+
+    /// Prepares `model` (the rational, augmented model: ports included) and
+    /// closes the ports of `closure`, each `w_k = −δ_k(ω) q_k`. The rational
+    /// kernel is chosen and verified exactly as by
+    /// [`FrfEvaluator::with_options`], on the whole augmented model; the
+    /// evaluations then return the closed `p × m` response. An error names a
+    /// port index that is out of range for `model`.
+    pub fn with_ports(
+        model: &StateSpace,
+        closure: &PortClosure,
+        options: &FrfOptions,
+    ) -> Result<Self, FrfError> {
+        Self::build_closed(model, closure, options, None)
+    }
+
+    /// [`FrfEvaluator::with_ports`] with the checks of
+    /// [`FrfEvaluator::for_grid`] for a sweep over `grid`.
+    pub fn for_grid_with_ports(
+        model: &StateSpace,
+        closure: &PortClosure,
+        grid: &FrequencyGrid,
+        options: &FrfOptions,
+    ) -> Result<Self, FrfError> {
+        Self::build_closed(model, closure, options, Some(grid))
+    }
+
+    fn build_closed(
+        model: &StateSpace,
+        closure: &PortClosure,
+        options: &FrfOptions,
+        grid: Option<&FrequencyGrid>,
+    ) -> Result<Self, FrfError> {
+        // The indices first: a bad closure fails before any O(n³) work.
+        let ports = ClosedPorts::new(closure.clone(), model.n_inputs(), model.n_outputs())?;
+        let mut ev = Self::build(model, options, grid)?;
+        if ports.len() == 0 {
+            return Ok(ev);
+        }
+        // The conditioning of the loop at the kernel's check frequencies
+        // (for the dense kernel, those it would have been checked at) where
+        // the rational response exists.
+        let mut scratch = FrfScratch::default();
+        let port_loop_condition = check_frequencies(&ev.poles, grid, options.pole_checks)
+            .into_iter()
+            .filter_map(|omega| {
+                ev.eval_into(omega, &mut scratch).ok()?;
+                Some(ports.loop_condition(omega, &scratch.g, &mut scratch.port))
+            })
+            .fold(0.0, f64::max);
+        ev.outputs = ports
+            .kept_outputs()
+            .iter()
+            .map(|&i| model.outputs()[i].clone())
+            .collect();
+        ev.inputs = ports
+            .kept_inputs()
+            .iter()
+            .map(|&j| model.inputs()[j].clone())
+            .collect();
+        ev.verification.closed_ports = ports.len();
+        ev.verification.port_loop_condition = port_loop_condition;
+        ev.ports = Some(ports);
+        Ok(ev)
     }
 
     fn build(
@@ -245,6 +336,7 @@ impl FrfEvaluator {
             outputs: model.outputs().to_vec(),
             inputs: model.inputs().to_vec(),
             poles,
+            ports: None,
             verification: Verification {
                 method: FrfMethod::Dense,
                 checked_omega: Vec::new(),
@@ -252,6 +344,8 @@ impl FrfEvaluator {
                 reference_condition: 0.0,
                 eigenvector_condition: None,
                 rejected: Vec::new(),
+                closed_ports: 0,
+                port_loop_condition: 0.0,
             },
         };
         // Dense references at the check frequencies, computed once for all
@@ -334,6 +428,8 @@ impl FrfEvaluator {
                     reference_condition: 0.0,
                     eigenvector_condition: condition,
                     rejected,
+                    closed_ports: 0,
+                    port_loop_condition: 0.0,
                 };
                 return Ok(ev);
             }
@@ -361,6 +457,8 @@ impl FrfEvaluator {
                     reference_condition,
                     eigenvector_condition: condition,
                     rejected,
+                    closed_ports: 0,
+                    port_loop_condition: 0.0,
                 };
                 return Ok(ev);
             };
@@ -381,18 +479,27 @@ impl FrfEvaluator {
     }
 
     /// The eigenvalues of `A`, rad/s (empty if faer's iteration failed).
+    /// With ports closed these are the poles of the rational model, not of
+    /// the closed loop.
     pub fn poles(&self) -> &[c64] {
         &self.poles
     }
 
-    /// The output signals (rows of `G`).
+    /// The output signals (rows of `G`; with ports closed, without the port
+    /// outputs).
     pub fn outputs(&self) -> &[Signal] {
         &self.outputs
     }
 
-    /// The input signals (columns of `G`).
+    /// The input signals (columns of `G`; with ports closed, without the
+    /// port inputs).
     pub fn inputs(&self) -> &[Signal] {
         &self.inputs
+    }
+
+    /// How many ports are closed (0 for a plain rational response).
+    pub fn closed_ports(&self) -> usize {
+        self.verification.closed_ports
     }
 
     /// Working storage for [`FrfEvaluator::eval_with`].
@@ -414,7 +521,7 @@ impl FrfEvaluator {
         out: &mut Mat<c64>,
         scratch: &mut FrfScratch,
     ) -> Result<(), FrfError> {
-        let (p, m) = (self.n_outputs, self.n_inputs);
+        let (p, m) = (self.outputs.len(), self.inputs.len());
         if out.nrows() != p || out.ncols() != m {
             return Err(FrfError::OutputShape {
                 rows: out.nrows(),
@@ -432,18 +539,42 @@ impl FrfEvaluator {
         Ok(())
     }
 
-    /// Evaluates into `scratch.g` (p × m, row-major).
+    /// Evaluates into `scratch.g` (p × m, row-major): the rational response,
+    /// or with ports the closed one.
     pub(crate) fn eval_into(&self, omega: f64, scratch: &mut FrfScratch) -> Result<(), FrfError> {
+        let FrfScratch {
+            g,
+            full,
+            modal,
+            hessenberg,
+            port,
+        } = scratch;
+        match &self.ports {
+            None => self.eval_rational(omega, g, modal, hessenberg),
+            Some(ports) => {
+                self.eval_rational(omega, full, modal, hessenberg)?;
+                ports.close(omega, full, g, port)
+            }
+        }
+    }
+
+    /// The rational response (all outputs and inputs of the kernel) into `g`.
+    fn eval_rational(
+        &self,
+        omega: f64,
+        g: &mut Vec<c64>,
+        modal: &mut ModalScratch,
+        hessenberg: &mut HessenbergScratch,
+    ) -> Result<(), FrfError> {
         if !omega.is_finite() {
             return Err(FrfError::NonFiniteOmega { omega });
         }
         let pm = self.n_outputs * self.n_inputs;
-        let g = &mut scratch.g;
         g.clear();
         g.resize(pm, c64::new(0.0, 0.0));
         let ok = match &self.kernel {
-            Kernel::Modal(k) => k.eval_add(omega, g, &mut scratch.modal),
-            Kernel::Hessenberg(k) => k.eval(omega, g, &mut scratch.hessenberg),
+            Kernel::Modal(k) => k.eval_add(omega, g, modal),
+            Kernel::Hessenberg(k) => k.eval(omega, g, hessenberg),
             Kernel::Dense(k) => k.eval(omega, g),
         };
         if !ok {

@@ -22,6 +22,14 @@
 //! and what was checked ([`FrequencyResponse::method`],
 //! [`FrequencyResponse::verification`]).
 //!
+//! Non-rational parts of a model (a conductor's frequency-dependent friction)
+//! are closed around the rational kernel at ports: [`PortClosure`] lists
+//! (input, output, `δ(ω)`) triples, and an evaluator built with
+//! [`FrfEvaluator::with_ports`] returns the linear fractional transformation
+//! `G_yu − G_yw Δ (I + G_qw Δ)⁻¹ G_qu`, one rational evaluation of the
+//! augmented model plus a `k × k` solve per frequency ([`ports`] has the
+//! derivation, the cost and the accuracy).
+//!
 //! Everything is SI and rad/s inside; Hz appears only in `_hz` names. The
 //! crate does no IO.
 
@@ -33,6 +41,7 @@ mod grid;
 mod hessenberg;
 mod modal;
 mod poles;
+pub mod ports;
 mod response;
 
 use faer::{c64, Mat};
@@ -42,6 +51,7 @@ use rayon::prelude::*;
 pub use error::{FrfError, GridError};
 pub use evaluator::{FrfEvaluator, FrfMethod, FrfOptions, FrfScratch, Rejection, Verification};
 pub use grid::FrequencyGrid;
+pub use ports::{Port, PortClosure, PortDelta};
 pub use response::{unwrap_phase_deg, FrequencyResponse};
 
 use condest::{inverse_norm1_estimate, norm1_real};
@@ -73,6 +83,33 @@ pub fn sweep_many(
         .enumerate()
         .map(|(index, model)| {
             sweep(model, grid).map_err(|e| FrfError::InModel {
+                index,
+                source: Box::new(e),
+            })
+        })
+        .collect()
+}
+
+/// `G(jω)` of each model on the same grid, the models in parallel (rayon),
+/// each with its ports closed if a [`PortClosure`] is given (see
+/// [`FrfEvaluator::for_grid_with_ports`]; `None` is exactly [`sweep`]). An
+/// error names the index of the model that failed.
+pub fn sweep_many_closed(
+    models: &[(&StateSpace, Option<&PortClosure>)],
+    grid: &FrequencyGrid,
+) -> Result<Vec<FrequencyResponse>, FrfError> {
+    models
+        .par_iter()
+        .enumerate()
+        .map(|(index, &(model, closure))| {
+            let r = match closure {
+                None => sweep(model, grid),
+                Some(c) => {
+                    FrfEvaluator::for_grid_with_ports(model, c, grid, &FrfOptions::default())
+                        .and_then(|ev| ev.sweep(grid))
+                }
+            };
+            r.map_err(|e| FrfError::InModel {
                 index,
                 source: Box::new(e),
             })

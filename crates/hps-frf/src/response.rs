@@ -75,6 +75,12 @@ impl FrequencyResponse {
         &self.verification
     }
 
+    /// How many ports were closed by their exact impedance (0 for a plain
+    /// rational response), for reports ("exact impedance closed at N ports").
+    pub fn closed_ports(&self) -> usize {
+        self.verification.closed_ports
+    }
+
     /// The whole response, `[output][input][frequency]` flattened: entry
     /// `(o, i, k)` is at `(o · n_inputs + i) · n_freq + k`.
     pub fn as_slice(&self) -> &[c64] {
