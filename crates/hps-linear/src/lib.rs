@@ -459,10 +459,9 @@ fn build(
         for (u, &c) in lay.unsteady.iter().enumerate() {
             force[(loop_row(c), u)] = 1.0;
         }
-        // Acceleration per unit loop pressure.
+        // Acceleration per unit pressure opposing each unsteady loop's flow.
         let per_pressure = -solve(&mmm, &force)?;
         for (u, &c) in lay.unsteady.iter().enumerate() {
-            let j = loop_row(c);
             let law = &model.conductors[c].law;
             match form {
                 UnsteadyForm::Ports => {
@@ -470,7 +469,7 @@ fn build(
                     for i in 0..nm {
                         b0[(nq + i, na + u)] = -per_pressure[(i, u)];
                     }
-                    port_rows.push((c, nq + j));
+                    port_rows.push((c, nq + loop_row(c)));
                 }
                 UnsteadyForm::Fitted => {
                     let k0 = n_rat + u * lay.n_terms;
@@ -479,7 +478,6 @@ fn build(
                             a[(nq + i, k0 + t)] += 0.5 * law.r_c * per_pressure[(i, u)];
                         }
                     }
-                    let _ = j;
                 }
             }
         }

@@ -111,8 +111,9 @@ pub struct ConductorLaw {
     pub minor_loss: f64,
     /// `k_m = K ρ / (2 A_c²)`, Pa s²/m⁶ (0 for laminar).
     pub k_m: f64,
-    /// `Re / |q| = 4 ρ / (π d μ)`, s/m³.
-    re_per_flow: f64,
+    /// Hagen–Poiseuille conductance `π d⁴ / (128 μ L)`, m³/(s Pa): the
+    /// laminar law is evaluated as `q / G_c`, as the paper writes it.
+    g_c: f64,
     /// Weighting-function terms `(rate n_i ν/r², weight m_i)` (unsteady only).
     terms: Vec<(f64, f64)>,
 }
@@ -152,11 +153,11 @@ impl ConductorLaw {
             length: l,
             rho,
             mu,
-            r_c: 128.0 * mu * l / (PI * d.powi(4)),
+            r_c: 1.0 / (PI * d.powi(4) / (128.0 * mu * l)),
             line_inertance_pa_s2_per_m3: rho * l / area,
             minor_loss,
             k_m: minor_loss * rho / (2.0 * area * area),
-            re_per_flow: 4.0 * rho / (PI * d * mu),
+            g_c: PI * d.powi(4) / (128.0 * mu * l),
         }
     }
 
@@ -167,7 +168,7 @@ impl ConductorLaw {
 
     /// Hagen–Poiseuille conductance `1 / R_c`, m³/(s Pa).
     pub fn conductance(&self) -> f64 {
-        1.0 / self.r_c
+        self.g_c
     }
 
     /// The inertance the dynamics uses: `I_c` for inertance and unsteady, else 0, Pa s²/m³.
@@ -185,7 +186,7 @@ impl ConductorLaw {
 
     /// Reynolds number `4 ρ |q| / (π d μ)` of the flow `q` (m³/s).
     pub fn reynolds(&self, q: f64) -> f64 {
-        self.re_per_flow * q.abs()
+        4.0 * self.rho * q.abs() / (PI * self.diameter * self.mu)
     }
 
     /// Womersley number `r √(ω ρ / μ)` at angular frequency `omega` (rad/s).
@@ -236,7 +237,7 @@ impl ConductorLaw {
     /// Quasi-steady pressure drop for flow `q` (m³/s, `from` → `to`), Pa.
     pub fn pressure_drop(&self, q: f64) -> f64 {
         match self.friction {
-            Friction::Laminar => self.r_c * q,
+            Friction::Laminar => q / self.g_c,
             Friction::AllRegime => {
                 let (phi, _) = Self::churchill_phi(self.reynolds(q));
                 self.r_c * q * phi + self.k_m * q * q.abs()
@@ -264,7 +265,7 @@ impl ConductorLaw {
     /// `∫₀^q Δp_qs` (the convex potential whose derivative is the law), Pa m³/s.
     pub fn potential(&self, q: f64) -> f64 {
         match self.friction {
-            Friction::Laminar => 0.5 * self.r_c * q * q,
+            Friction::Laminar => q * q / (2.0 * self.g_c),
             Friction::AllRegime => {
                 // φ turns sharply at the transition: adaptive quadrature.
                 let a = q.abs();

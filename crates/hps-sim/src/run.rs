@@ -4,7 +4,8 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use hps_model::{Internals, Model, ModelError, P_ATM};
+use hps_model::conductor::QUASI_STEADY_WOMERSLEY_LIMIT;
+use hps_model::{ConductorDynamics, ConductorFriction, Internals, Model, ModelError, P_ATM};
 use hps_ode::{
     integrate, AcceptedStep, Control, IntegrationError, Observer, Settings, Status, Tolerance,
 };
@@ -14,7 +15,7 @@ use crate::weighting::Weighting;
 
 /// Laminar-to-turbulent Reynolds number above which the Hagen–Poiseuille
 /// conductor law no longer holds (MODEL.md §3.5).
-pub const REYNOLDS_LIMIT: f64 = 2300.0;
+pub const REYNOLDS_LIMIT: f64 = hps_model::conductor::LAMINAR_REYNOLDS_LIMIT;
 
 /// Settings of a run. Defaults in brackets.
 #[derive(Clone, Debug)]
@@ -96,6 +97,10 @@ pub enum Event {
 pub struct Summary {
     /// Highest Reynolds number per conductor, and when.
     pub max_reynolds: Vec<(f64, f64)>,
+    /// Per conductor: the flow's RMS (mean zero-crossing) frequency
+    /// `f_c = σ(q̇) / (2π σ(q))` over the sampled run, Hz, and the Womersley
+    /// number at it, `α = r √(2π f_c ρ / μ)`: where the line works.
+    pub flow_frequency_womersley: Vec<(f64, f64)>,
     /// Lowest absolute P1 per unit, Pa, and when.
     pub min_p1_abs: Vec<(f64, f64)>,
     /// Smallest fraction of V30 left per unit.
@@ -140,10 +145,21 @@ impl SimResult {
     pub fn warnings(&self, model: &Model, settings: &SimSettings) -> Vec<String> {
         let mut w = Vec::new();
         for (c, &(re, t)) in self.summary.max_reynolds.iter().enumerate() {
-            if re > REYNOLDS_LIMIT {
+            let law = &model.conductors[c].law;
+            if re > REYNOLDS_LIMIT && law.friction == ConductorFriction::Laminar {
                 w.push(format!(
-                    "conductor {}: Reynolds number reached {re:.0} at t = {t:.3} s, above {REYNOLDS_LIMIT}: the laminar (Hagen-Poiseuille) law no longer holds",
+                    "conductor {}: Reynolds number reached {re:.0} at t = {t:.3} s, above {REYNOLDS_LIMIT}: the laminar (Hagen-Poiseuille) law no longer holds (try --conductor-friction all-regime)",
                     model.conductors[c].name
+                ));
+            }
+        }
+        for (c, &(f, alpha)) in self.summary.flow_frequency_womersley.iter().enumerate() {
+            let law = &model.conductors[c].law;
+            if alpha > QUASI_STEADY_WOMERSLEY_LIMIT && law.dynamics != ConductorDynamics::Unsteady {
+                w.push(format!(
+                    "conductor {}: the flow's RMS frequency {f:.2} Hz gives a Womersley number {alpha:.2}, above {QUASI_STEADY_WOMERSLEY_LIMIT}: the {} law misses the frequency-dependent friction (try --conductor-dynamics unsteady)",
+                    model.conductors[c].name,
+                    law.dynamics.name()
                 ));
             }
         }
@@ -298,6 +314,8 @@ struct Recorder<'a, R> {
     beyond_limit: Vec<bool>,
     summary: Summary,
     bottomed: Option<(String, f64)>,
+    /// Per conductor: Σ q², Σ q̇² (sample differences) and the last sample.
+    flow_moments: Vec<(f64, f64, Option<f64>)>,
     progress: &'a mut dyn FnMut(f64),
     t_end: f64,
 }
@@ -386,6 +404,12 @@ impl<R: RoadProfile> Recorder<'_, R> {
         for (c, q) in ws.conductor_flow.iter().enumerate() {
             h.conductor_flow[c].push(*q);
             h.reynolds[c].push(m.reynolds(c, *q));
+            let (sq, dsq, last) = &mut self.flow_moments[c];
+            *sq += q * q;
+            if let Some(p) = *last {
+                *dsq += ((q - p) / self.dt).powi(2);
+            }
+            *last = Some(*q);
         }
         h.state.push(self.sys.full.clone());
     }
@@ -524,6 +548,7 @@ pub fn simulate<R: RoadProfile>(
         beyond_limit: vec![false; nu],
         summary: Summary {
             max_reynolds: vec![(0.0, 0.0); nc],
+            flow_frequency_womersley: vec![(0.0, 0.0); nc],
             min_p1_abs: vec![(f64::INFINITY, 0.0); nu],
             min_gas_fraction: vec![1.0; nu],
             peak_tyre_force: vec![(f64::NEG_INFINITY, 0.0); na],
@@ -532,6 +557,7 @@ pub fn simulate<R: RoadProfile>(
             rhs_evaluations: 0,
         },
         bottomed: None,
+        flow_moments: vec![(0.0, 0.0, None); nc],
         progress,
         t_end,
     };
@@ -559,6 +585,17 @@ pub fn simulate<R: RoadProfile>(
         },
         Err(e) => return Err(SimError::Integrator(e.to_string())),
     };
+    let samples = rec.h.time.len();
+    for (c, &(sq, dsq, _)) in rec.flow_moments.iter().enumerate() {
+        if samples > 1 && sq > 0.0 {
+            let rate = (dsq / (samples - 1) as f64).sqrt();
+            let f = rate / (sq / samples as f64).sqrt() / (2.0 * std::f64::consts::PI);
+            let alpha = model.conductors[c]
+                .law
+                .womersley(2.0 * std::f64::consts::PI * f);
+            rec.summary.flow_frequency_womersley[c] = (f, alpha);
+        }
+    }
     Ok(SimResult {
         status,
         histories: rec.h,

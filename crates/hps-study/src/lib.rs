@@ -20,6 +20,7 @@
 
 mod design;
 mod error;
+mod exact;
 mod response;
 mod road;
 mod sizing;
@@ -30,6 +31,7 @@ mod time_domain;
 
 pub use design::Design;
 pub use error::StudyError;
+pub use exact::ExactModel;
 pub use road::{RoadSpectrum, RoadSummary};
 pub use sizing::{
     optimise_weighted, pareto, semi_active_schedule, sizing_measures, BumpMeasures,

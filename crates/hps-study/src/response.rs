@@ -1,12 +1,12 @@
 //! The road-to-output response of a linear model with the exact wheelbase
 //! delays, `H_i(f) = Σ_j G_ij(j2πf) e^{−j2πf τ_j}` (`τ_j = x_j / V`), evaluated
-//! by the reusable [`FrfEvaluator`] of hps-frf.
+//! by the reusable [`FrfEvaluator`] of hps-frf (exact for every conductor
+//! law: see [`crate::exact`]).
 
 use std::f64::consts::PI;
 
 use faer::{c64, Mat};
 use hps_frf::{FrfError, FrfEvaluator, FrfScratch};
-use hps_lti::StateSpace;
 use hps_metrics::FrequencyBand;
 
 use crate::{RoadSpectrum, StudyError};
@@ -28,9 +28,8 @@ pub(crate) struct DelayedResponse {
 
 impl DelayedResponse {
     /// `delays_s[j]` is the delay of input j (axle j), s.
-    pub(crate) fn new(model: &StateSpace, delays_s: Vec<f64>) -> Result<Self, StudyError> {
-        let evaluator = FrfEvaluator::new(model)?;
-        let g = Mat::zeros(model.n_outputs(), model.n_inputs());
+    pub(crate) fn new(evaluator: FrfEvaluator, delays_s: Vec<f64>) -> Result<Self, StudyError> {
+        let g = Mat::zeros(evaluator.outputs().len(), evaluator.inputs().len());
         let shifts = vec![c64::new(1.0, 0.0); delays_s.len()];
         Ok(DelayedResponse {
             scratch: evaluator.scratch(),

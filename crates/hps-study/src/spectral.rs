@@ -9,7 +9,9 @@
 //! re-linearise at each speed", MODEL §3.4).
 
 use faer::c64;
-use hps_linear::{linearise, OutputSet, ValveLinearisation};
+use hps_linear::{OutputSet, ValveLinearisation};
+
+use crate::exact::ExactModel;
 use hps_metrics::{spectral_metrics, QuadConfig, SpectralConfig};
 use hps_model::Model;
 use serde::Serialize;
@@ -104,10 +106,10 @@ pub fn spectral_load_sharing(
         valve_flows: true,
         ..OutputSet::default()
     };
-    let lin = linearise(model, &valve, outputs)?;
+    let exact = ExactModel::new(model, &valve, outputs, None)?;
     let na = model.axles.len();
     let nu = model.units.len();
-    let mut resp = DelayedResponse::new(&lin.state_space, axle_delays(model, road))?;
+    let mut resp = DelayedResponse::new(exact.evaluator()?, axle_delays(model, road))?;
     let band = frequency_band(road)?;
     let config = SpectralConfig {
         band,

@@ -18,12 +18,13 @@
 //! `A_p σ_δ̇`: the conductor carries the rest.
 
 use faer::c64;
-use hps_linear::{linearise, OutputSet, ValveLinearisation};
+use hps_linear::{OutputSet, ValveLinearisation};
 use hps_metrics::{integrate, QuadConfig, QuadStatus};
 use hps_model::Model;
 use serde::Serialize;
 
 use crate::error::positive;
+use crate::exact::ExactModel;
 use crate::response::{axle_delays, frequency_band, DelayedResponse};
 use crate::{RoadSpectrum, RoadSummary, StudyError};
 
@@ -106,11 +107,13 @@ pub struct StochasticLinearisation {
     /// [`ValveLinearisation::describe`] of `valve`.
     pub valve_description: String,
     pub road: RoadSummary,
-    /// Unit names, in the order of the per-unit vectors.
+    /// Unit names, then (when the conductor laws are nonlinear) conductor
+    /// names, in the order of the per-element vectors.
     pub units: Vec<String>,
-    /// Final equivalent resistance per unit, Pa s/m³.
+    /// Final equivalent resistance per unit (valve) and conductor, Pa s/m³.
     pub resistance_pa_s_per_m3: Vec<f64>,
-    /// Final valve-flow standard deviation per unit (the one `valve` holds), m³/s.
+    /// Final flow standard deviation per unit (valve) and conductor (the
+    /// ones `valve` holds), m³/s.
     pub sigma_q_m3_per_s: Vec<f64>,
     /// Iterations done.
     pub iterations: usize,
@@ -137,18 +140,25 @@ pub fn valve_flow_sigma(
 ) -> Result<(Vec<f64>, QuadStatus), StudyError> {
     let outputs = OutputSet {
         valve_flows: true,
+        conductor_flows: true,
         ..OutputSet::default()
     };
-    let lin = linearise(model, valve, outputs)?;
     let na = model.axles.len();
     let nu = model.units.len();
-    // Tyre forces come first; only the valve flows are needed here.
-    let rows: Vec<usize> = (na..na + nu).collect();
-    let ss = lin.state_space.select_outputs(&rows);
-    let mut resp = DelayedResponse::new(&ss, axle_delays(model, road))?;
+    let nc = if needs_conductor_sigma(model) {
+        model.conductors.len()
+    } else {
+        0
+    };
+    // Tyre forces come first, then the conductor flows, then the valve
+    // flows; σ is returned valves first, then (if needed) conductors.
+    let n_cond = model.conductors.len();
+    let rows: Vec<usize> = (na + n_cond..na + n_cond + nu).chain(na..na + nc).collect();
+    let exact = ExactModel::new(model, valve, outputs, Some(&rows))?;
+    let mut resp = DelayedResponse::new(exact.evaluator()?, axle_delays(model, road))?;
     let band = frequency_band(road)?;
     let hints = resp.hints_hz(&band);
-    let mut h = vec![c64::new(0.0, 0.0); nu];
+    let mut h = vec![c64::new(0.0, 0.0); nu + nc];
     let q = integrate(
         |f, out| {
             resp.eval(f, &mut h);
@@ -157,7 +167,7 @@ pub fn valve_flow_sigma(
                 *o = hu.norm_sqr() * g;
             }
         },
-        nu,
+        nu + nc,
         band.f_min_hz(),
         band.f_max_hz(),
         &hints,
@@ -173,6 +183,16 @@ pub fn valve_flow_sigma(
     ))
 }
 
+/// True when some conductor's quasi-steady law is nonlinear (all-regime), so
+/// that its linearisation needs the conductor flow's σ. For laminar lines
+/// R_eq = R_c whatever the flow, and the fixed point carries valves only.
+fn needs_conductor_sigma(model: &Model) -> bool {
+    model
+        .conductors
+        .iter()
+        .any(|c| c.law.friction != hps_model::ConductorFriction::Laminar)
+}
+
 /// Solves the stochastic valve linearisation of `model` at `road` (see the
 /// module docs).
 ///
@@ -186,16 +206,29 @@ pub fn stochastic_linearisation(
     settings: &StochasticSettings,
 ) -> Result<StochasticLinearisation, StudyError> {
     settings.validate()?;
-    let laws: Vec<_> = model.units.iter().map(|u| &u.valve).collect();
-    let mut sigma: Vec<f64> = model
-        .units
-        .iter()
-        .map(|u| u.area * settings.initial_stroke_velocity_m_per_s)
-        .collect();
+    let v0 = settings.initial_stroke_velocity_m_per_s;
+    let nu = model.units.len();
+    // Valves first, then (for nonlinear conductor laws) the conductors,
+    // which start from the flow of their `from` unit.
+    let mut sigma: Vec<f64> = model.units.iter().map(|u| u.area * v0).collect();
+    if needs_conductor_sigma(model) {
+        sigma.extend(
+            model
+                .conductors
+                .iter()
+                .map(|c| model.units[c.from].area * v0),
+        );
+    }
     let resist = |s: &[f64]| -> Vec<f64> {
-        laws.iter()
-            .zip(s)
-            .map(|(l, s)| l.stochastic_resistance(*s))
+        s.iter()
+            .enumerate()
+            .map(|(k, s)| {
+                if k < nu {
+                    model.units[k].valve.stochastic_resistance(*s)
+                } else {
+                    model.conductors[k - nu].law.stochastic_resistance(*s)
+                }
+            })
             .collect()
     };
     let mut history = Vec::new();
@@ -237,7 +270,18 @@ pub fn stochastic_linearisation(
         resistance_pa_s_per_m3: resist(&sigma),
         valve,
         road: road.summary(),
-        units: model.units.iter().map(|u| u.name.clone()).collect(),
+        units: model
+            .units
+            .iter()
+            .map(|u| u.name.clone())
+            .chain(
+                model
+                    .conductors
+                    .iter()
+                    .map(|c| format!("conductor {}", c.name))
+                    .take(sigma.len() - nu),
+            )
+            .collect(),
         sigma_q_m3_per_s: sigma,
         iterations: history.len(),
         converged,

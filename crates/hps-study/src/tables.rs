@@ -89,7 +89,7 @@ pub struct Table2Row {
     pub axles: Vec<Table2Axle>,
     /// Highest conductor Reynolds number of the run (None: unconnected).
     pub max_reynolds: Option<f64>,
-    /// True if it exceeded 2300, where the laminar conductor law fails.
+    /// True if it exceeded 2300 with the laminar conductor law, which fails there.
     pub reynolds_above_laminar_limit: bool,
     /// Lowest absolute oil pressure P1 per unit, kPa.
     pub min_p1_abs_kpa: Vec<f64>,
@@ -154,7 +154,11 @@ pub fn bump_peaks(
             })
             .collect(),
         max_reynolds: max_re,
-        reynolds_above_laminar_limit: max_re.is_some_and(|r| r > REYNOLDS_LIMIT),
+        reynolds_above_laminar_limit: max_re.is_some_and(|r| r > REYNOLDS_LIMIT)
+            && model
+                .conductors
+                .iter()
+                .any(|c| c.law.friction == hps_model::ConductorFriction::Laminar),
         min_p1_abs_kpa: run.summary.min_p1_abs.iter().map(|p| p.0 * 1e-3).collect(),
         finished: run.status == RunStatus::Finished,
         status: format!("{:?}", run.status),

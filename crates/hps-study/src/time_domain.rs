@@ -161,6 +161,9 @@ pub struct TimeDomainLoadSharing {
     /// Highest conductor Reynolds number per conductor over the whole run
     /// (nonlinear runs only; empty for linear ones), dimensionless.
     pub max_reynolds: Vec<f64>,
+    /// Womersley number of each conductor at its flow's RMS frequency
+    /// (nonlinear runs only), dimensionless (see hps-sim's `Summary`).
+    pub flow_womersley: Vec<f64>,
     /// Lowest absolute oil pressure P1 per unit over the whole run (nonlinear only), Pa.
     pub min_p1_abs_pa: Vec<f64>,
     /// The run's warnings (Reynolds above 2300, cavitation, lift-off, stroke limits).
@@ -220,6 +223,7 @@ pub fn time_domain_load_sharing(
         axles: Vec::new(),
         groups: Vec::new(),
         max_reynolds: Vec::new(),
+        flow_womersley: Vec::new(),
         min_p1_abs_pa: Vec::new(),
         warnings: Vec::new(),
     };
@@ -232,6 +236,12 @@ pub fn time_domain_load_sharing(
             };
             let run = simulate(model, &inputs, t_end, &settings, &mut |_| {})?;
             out.max_reynolds = run.summary.max_reynolds.iter().map(|r| r.0).collect();
+            out.flow_womersley = run
+                .summary
+                .flow_frequency_womersley
+                .iter()
+                .map(|r| r.1)
+                .collect();
             out.min_p1_abs_pa = run.summary.min_p1_abs.iter().map(|p| p.0).collect();
             out.warnings = run.warnings(model, &settings);
             let h = &run.histories.tyre_force;

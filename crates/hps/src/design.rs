@@ -14,9 +14,8 @@ pub struct DesignArgs {
     /// Remove all conductors (the unconnected truck).
     #[arg(long)]
     pub unconnected: bool,
-    /// Include conductor line inertance (off in the paper).
-    #[arg(long)]
-    pub inertance: bool,
+    #[command(flatten)]
+    pub law: ConductorLawArgs,
 }
 
 impl DesignArgs {
@@ -32,10 +31,81 @@ impl DesignArgs {
             }
             v = v.with_conductor_diameter(d * 1e-3)?;
         }
-        if self.inertance {
-            v = v.with_inertance(true);
+        Ok(self.law.apply(&v))
+    }
+}
+
+/// Friction regime of every conductor's quasi-steady law (MODEL.md §3.5a).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrictionArg {
+    /// Hagen–Poiseuille (the paper).
+    Laminar,
+    /// Churchill (1977) over laminar, transition and turbulent flow, plus minor losses K.
+    AllRegime,
+}
+
+/// Dynamics of every conductor (MODEL.md §3.5a).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DynamicsArg {
+    /// No flow state (the paper).
+    QuasiSteady,
+    /// Line inertance ρL/A_c (one state per conductor).
+    Inertance,
+    /// Frequency-dependent laminar friction: exact Womersley impedance in the
+    /// frequency domain, fitted weighting-function states in the time domain.
+    Unsteady,
+}
+
+/// The conductor-law flags shared by every analysing command. Absent flags
+/// keep what the vehicle file says (the paper's fixture: laminar,
+/// quasi-steady).
+#[derive(Args, Clone, Copy, Debug, Default)]
+pub struct ConductorLawArgs {
+    /// Friction regime of every conductor: laminar (the paper) or all-regime.
+    #[arg(long, value_enum, value_name = "LAW")]
+    pub conductor_friction: Option<FrictionArg>,
+    /// Dynamics of every conductor: quasi-steady (the paper), inertance or unsteady.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "DYNAMICS",
+        conflicts_with = "inertance"
+    )]
+    pub conductor_dynamics: Option<DynamicsArg>,
+    /// Shorthand for --conductor-dynamics inertance.
+    #[arg(long)]
+    pub inertance: bool,
+}
+
+impl ConductorLawArgs {
+    /// The friction and dynamics the flags ask for (`None`: keep the file's).
+    pub fn choice(
+        &self,
+    ) -> (
+        Option<hps_model::ConductorFriction>,
+        Option<hps_model::ConductorDynamics>,
+    ) {
+        use hps_model::{ConductorDynamics as D, ConductorFriction as F};
+        let friction = self.conductor_friction.map(|f| match f {
+            FrictionArg::Laminar => F::Laminar,
+            FrictionArg::AllRegime => F::AllRegime,
+        });
+        let dynamics = match (self.conductor_dynamics, self.inertance) {
+            (Some(DynamicsArg::QuasiSteady), _) => Some(D::QuasiSteady),
+            (Some(DynamicsArg::Inertance), _) | (None, true) => Some(D::Inertance),
+            (Some(DynamicsArg::Unsteady), _) => Some(D::Unsteady),
+            (None, false) => None,
+        };
+        (friction, dynamics)
+    }
+
+    /// The vehicle with the flags' conductor law.
+    pub fn apply(&self, v: &Vehicle) -> Vehicle {
+        let (friction, dynamics) = self.choice();
+        if friction.is_none() && dynamics.is_none() {
+            return v.clone();
         }
-        Ok(v)
+        v.with_conductor_law(friction, dynamics)
     }
 }
 

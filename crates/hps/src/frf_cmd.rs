@@ -5,11 +5,13 @@
 use std::path::PathBuf;
 
 use anyhow::{bail, Result};
-use hps_frf::{sweep_many, FrequencyGrid, FrequencyResponse};
+use hps_frf::{FrequencyGrid, FrequencyResponse};
 use hps_linear::{linearise, modes, OutputSet};
 use hps_report::{Axis, BodeCurve, BodeFigure, Panel, PanelFigure, Series, Table};
+use hps_study::ExactModel;
+use rayon::prelude::*;
 
-use crate::design::{parse_designs, Design};
+use crate::design::{parse_designs, ConductorLawArgs, Design};
 use crate::io;
 use crate::linearise_cmd::parse_valve;
 use crate::out::outln;
@@ -33,9 +35,8 @@ pub struct Args {
     /// Valve linearisation (see `hps linearise --help`).
     #[arg(long, default_value = "stochastic")]
     pub valve: String,
-    /// Include conductor line inertance (off in the paper).
-    #[arg(long)]
-    pub inertance: bool,
+    #[command(flatten)]
+    pub law: ConductorLawArgs,
     /// Output folder.
     #[arg(long, default_value = "out/frf")]
     pub out: PathBuf,
@@ -49,36 +50,44 @@ pub struct DesignFrf {
 }
 
 /// Linearises every design and sweeps them in parallel on one grid, refined
-/// near the lightly damped poles of all of them.
+/// near the lightly damped poles of all of them. Unsteady conductors use
+/// their exact (Womersley) impedance, closed at ports (hps-study's
+/// [`ExactModel`]); the grid refinement uses the fitted model's poles.
 pub fn compute(
     vehicle: &hps_model::Vehicle,
     designs: &[Design],
     valve: &str,
-    inertance: bool,
+    law: ConductorLawArgs,
     from_hz: f64,
     to_hz: f64,
     points: usize,
 ) -> Result<Vec<DesignFrf>> {
     let mut models = Vec::new();
     for d in designs {
-        let v = d.apply(vehicle)?;
-        let v = if inertance { v.with_inertance(true) } else { v };
+        let v = law.apply(&d.apply(vehicle)?);
         let m = hps_model::Model::new(&v)?;
         let spec = parse_valve(valve, &m)?;
         let lin = linearise(&m, &spec.valve, OutputSet::tyre_forces_only())?;
-        models.push((d.label(), spec.description, m, lin));
+        let exact = ExactModel::new(&m, &spec.valve, OutputSet::tyre_forces_only(), None)?;
+        models.push((d.label(), spec.description, m, lin, exact));
     }
     let mut poles = Vec::new();
-    for (_, _, m, lin) in &models {
+    for (_, _, m, lin, _) in &models {
         poles.extend(modes(m, lin)?.iter().map(|md| md.eigenvalue));
     }
     let grid = FrequencyGrid::log_hz(from_hz, to_hz, points)?.refined_near_poles(&poles);
-    let ss: Vec<&hps_lti::StateSpace> = models.iter().map(|(_, _, _, l)| &l.state_space).collect();
-    let responses = sweep_many(&ss, &grid)?;
+    let responses: Vec<FrequencyResponse> = models
+        .par_iter()
+        .map(|(label, _, _, _, exact)| -> Result<FrequencyResponse> {
+            let ev = exact.evaluator_for_grid(&grid)?;
+            ev.sweep(&grid)
+                .map_err(|e| anyhow::anyhow!("frequency response of {label}: {e}"))
+        })
+        .collect::<Result<_>>()?;
     Ok(models
         .into_iter()
         .zip(responses)
-        .map(|((label, valve, _, _), response)| DesignFrf {
+        .map(|((label, valve, _, _, _), response)| DesignFrf {
             label,
             valve,
             response,
@@ -198,13 +207,7 @@ pub fn run(a: Args) -> Result<()> {
         bail!("--points = {}: expected at least 2 grid points", a.points);
     }
     let frfs = compute(
-        &vehicle,
-        &designs,
-        &a.valve,
-        a.inertance,
-        a.from_hz,
-        a.to_hz,
-        a.points,
+        &vehicle, &designs, &a.valve, a.law, a.from_hz, a.to_hz, a.points,
     )?;
     let n = frfs[0].response.inputs().len();
     let mut files: Vec<(String, String)> = Vec::new();

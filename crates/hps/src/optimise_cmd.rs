@@ -44,9 +44,12 @@ pub struct Args {
     /// Minimise the worst DLSC over the speeds (minimax) instead of the mean.
     #[arg(long)]
     pub worst: bool,
-    /// Drop the constraint Re <= 2300 on the bump.
+    /// Drop the constraint Re <= 2300 on the bump (a validity limit of the
+    /// laminar law only: it is never applied with all-regime friction).
     #[arg(long)]
     pub no_reynolds_limit: bool,
+    #[command(flatten)]
+    pub law: crate::design::ConductorLawArgs,
     /// Output folder for the SVG and CSV.
     #[arg(long, default_value = "out/optimise")]
     pub out: PathBuf,
@@ -221,14 +224,18 @@ struct Output {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let vehicle = io::read_vehicle(&a.vehicle)?;
+    let vehicle = a.law.apply(&io::read_vehicle(&a.vehicle)?);
+    let laminar = vehicle
+        .conductors
+        .iter()
+        .all(|c| c.friction == hps_model::ConductorFriction::Laminar);
     let s = settings(
         &a.class,
         &a.band_cycles_per_m,
         &a.speeds_kmh,
         &a.bounds_mm,
         a.worst,
-        !a.no_reynolds_limit,
+        !a.no_reynolds_limit && laminar,
     )?;
     if let Some(w) = a.weight {
         if !(w.is_finite() && (0.0..=1.0).contains(&w)) {

@@ -33,6 +33,11 @@ pub struct Args {
     /// Skip the nonlinear random-road runs of Table 3 (spectral only).
     #[arg(long)]
     pub spectral_only: bool,
+    /// The conductor law of the main study (default: the vehicle file's; the
+    /// section "the conductor beyond the paper's law" always compares the
+    /// paper's law with all-regime friction and unsteady dynamics).
+    #[command(flatten)]
+    pub law: crate::design::ConductorLawArgs,
 }
 
 /// Files of the report, by relative path.
@@ -40,11 +45,11 @@ pub struct Args {
 pub struct Files(pub BTreeMap<String, Vec<u8>>);
 
 impl Files {
-    fn add(&mut self, name: &str, data: impl Into<Vec<u8>>) -> String {
+    pub(crate) fn add(&mut self, name: &str, data: impl Into<Vec<u8>>) -> String {
         self.0.insert(name.to_string(), data.into());
         name.to_string()
     }
-    fn csv(&mut self, name: &str, t: &Table) -> Option<String> {
+    pub(crate) fn csv(&mut self, name: &str, t: &Table) -> Option<String> {
         Some(self.add(name, hps_report::csv(t)))
     }
 }
@@ -61,6 +66,7 @@ struct StudyJson<'a> {
     table2: &'a hps_study::Table2,
     table3: &'a hps_study::Table3,
     table3_inertance_spectral: &'a hps_study::Table3,
+    conductor_beyond_paper: &'a crate::report_beyond::BeyondJson,
     statics: Vec<StaticsJson>,
     optimiser: OptimiserJson<'a>,
 }
@@ -222,8 +228,12 @@ fn equilibrium_table(m: &Model) -> Result<Table> {
 }
 
 /// Computes the whole study in memory.
-pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)> {
-    let base = io::read_vehicle(vehicle_path)?;
+pub fn build(
+    vehicle_path: &Path,
+    spectral_only: bool,
+    law: crate::design::ConductorLawArgs,
+) -> Result<(Files, String)> {
+    let base = law.apply(&io::read_vehicle(vehicle_path)?);
     let model0 = Model::new(&base)?;
     let designs = Design::paper();
     let mut files = Files::default();
@@ -313,8 +323,15 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
     });
 
     // (c) Fig. 3 and the FRF matrix.
-    let frfs: Vec<DesignFrf> =
-        frf_cmd::compute(&base, &designs, "stochastic", false, 0.1, 30.0, 400)?;
+    let frfs: Vec<DesignFrf> = frf_cmd::compute(
+        &base,
+        &designs,
+        "stochastic",
+        Default::default(),
+        0.1,
+        30.0,
+        400,
+    )?;
     let mut frf_methods = BTreeMap::new();
     for f in &frfs {
         frf_methods.insert(f.label.clone(), f.response.method().name().to_string());
@@ -481,7 +498,7 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
             Design::ConductorDiameter(0.02),
         ],
         "stochastic",
-        false,
+        Default::default(),
         0.1,
         30.0,
         400,
@@ -542,6 +559,20 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
             Block::Table { table: t3i_table, caption: "Table 3 with inertance (spectral), %".into(), csv: t3i_csv, sig_digits: 4 },
         ],
     });
+
+    // (g2) The conductor beyond the paper's law.
+    let connected: Vec<DesignFrf> = frfs
+        .iter()
+        .filter(|f| f.label != "unconnected")
+        .map(|f| DesignFrf {
+            label: f.label.clone(),
+            valve: f.valve.clone(),
+            response: f.response.clone(),
+        })
+        .collect();
+    let (beyond, beyond_json) =
+        crate::report_beyond::section(&mut files, &base, &connected, &t2, &t3, spectral_only)?;
+    sections.push(beyond);
 
     // (h) The optimiser.
     let sizing = hps_study::SizingSettings::default();
@@ -657,6 +688,7 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
         table2: &t2,
         table3: &t3,
         table3_inertance_spectral: &t3i,
+        conductor_beyond_paper: &beyond_json,
         statics,
         optimiser: OptimiserJson {
             weighted: &weighted,
@@ -670,7 +702,7 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
 
 pub fn run(a: Args) -> Result<()> {
     let t0 = std::time::Instant::now();
-    let (files, _) = build(&a.vehicle, a.spectral_only)?;
+    let (files, _) = build(&a.vehicle, a.spectral_only, a.law)?;
     io::write_folder_atomic(&a.out, &files.0)
         .with_context(|| format!("cannot write the report to {}", a.out.display()))?;
     outln!(

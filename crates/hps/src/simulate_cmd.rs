@@ -368,9 +368,13 @@ pub fn summary_text(model: &Model, r: &SimResult, s: &SimSettings) -> Result<Str
     out += &hps_report::aligned_text(&t, 4);
     for (c, cd) in model.conductors.iter().enumerate() {
         let (re, at) = r.summary.max_reynolds[c];
+        let (f, alpha) = r.summary.flow_frequency_womersley[c];
         out += &format!(
-            "conductor {}: max Reynolds number {re:.0} at t = {at:.3} s\n",
-            cd.name
+            "conductor {} ({} friction, {} dynamics): max Reynolds number {re:.0} at t = {at:.3} s; \
+             flow RMS frequency {f:.2} Hz, Womersley number there {alpha:.2}\n",
+            cd.name,
+            cd.law.friction.name(),
+            cd.law.dynamics.name()
         );
     }
     for (u, up) in model.units.iter().enumerate() {

@@ -7,7 +7,7 @@ use anyhow::{bail, Result};
 use hps_report::{Cell, Table};
 use hps_study::{table2, table3, BumpSettings, Design, Table2, Table3, Table3Settings};
 
-use crate::design::parse_designs;
+use crate::design::{parse_designs, ConductorLawArgs};
 use crate::io;
 use crate::out::outln;
 use crate::simulate_cmd::{parse_band, parse_class};
@@ -24,9 +24,8 @@ pub struct Table2Args {
     /// Designs: `unconnected` and/or conductor diameters in mm.
     #[arg(long, default_value = "10,20,30,unconnected")]
     pub designs: String,
-    /// Include conductor line inertance (off in the paper).
-    #[arg(long)]
-    pub inertance: bool,
+    #[command(flatten)]
+    pub law: ConductorLawArgs,
     /// Also write the table as CSV to this file.
     #[arg(long)]
     pub csv: Option<PathBuf>,
@@ -60,9 +59,8 @@ pub struct Table3Args {
     /// Spectral only: skip the nonlinear time-domain runs.
     #[arg(long)]
     pub spectral_only: bool,
-    /// Include conductor line inertance (off in the paper).
-    #[arg(long)]
-    pub inertance: bool,
+    #[command(flatten)]
+    pub law: ConductorLawArgs,
     /// Also write the table as CSV to this file.
     #[arg(long)]
     pub csv: Option<PathBuf>,
@@ -71,9 +69,8 @@ pub struct Table3Args {
     pub json: Option<PathBuf>,
 }
 
-fn base(vehicle: &std::path::Path, inertance: bool) -> Result<hps_model::Vehicle> {
-    let v = io::read_vehicle(vehicle)?;
-    Ok(if inertance { v.with_inertance(true) } else { v })
+fn base(vehicle: &std::path::Path, law: &ConductorLawArgs) -> Result<hps_model::Vehicle> {
+    Ok(law.apply(&io::read_vehicle(vehicle)?))
 }
 
 fn rms(diffs: impl Iterator<Item = f64>) -> Option<f64> {
@@ -171,7 +168,7 @@ fn write_extras(
 }
 
 pub fn run2(a: Table2Args) -> Result<()> {
-    let vehicle = base(&a.vehicle, a.inertance)?;
+    let vehicle = base(&a.vehicle, &a.law)?;
     let designs: Vec<Design> = parse_designs(&a.designs)?;
     let t = table2(&vehicle, &designs, &BumpSettings::default())?;
     let table = table2_table(&t)?;
@@ -218,7 +215,7 @@ pub fn table3_settings(
 }
 
 pub fn run3(a: Table3Args) -> Result<()> {
-    let vehicle = base(&a.vehicle, a.inertance)?;
+    let vehicle = base(&a.vehicle, &a.law)?;
     let designs = parse_designs(&a.designs)?;
     let settings = table3_settings(
         &a.class,
