@@ -355,7 +355,13 @@ impl ConductorLaw {
         if self.dynamics != Dynamics::Unsteady {
             return Complex64::new(0.0, 0.0);
         }
-        self.impedance(omega, self.r_c) - Complex64::new(self.r_c, omega * self.inertance())
+        // Z/R_c − 1 − jα²/8 without the cancellation of the subtraction.
+        let e = womersley::excess_ratio(self.womersley(omega)) * self.r_c;
+        if omega < 0.0 {
+            e.conj()
+        } else {
+            e
+        }
     }
 }
 

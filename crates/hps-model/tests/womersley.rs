@@ -1,17 +1,41 @@
-//! Tests of the Womersley line impedance and of its fitted rational
-//! (weighting-function) approximation, including the fitting procedure that
-//! produced the committed `WEIGHTING_TERMS`.
+//! Tests of the Womersley line impedance (the exact reference and the fast
+//! table-based evaluation) and of its fitted rational (weighting-function)
+//! approximation, including the fitting procedure that produced the committed
+//! `WEIGHTING_TERMS`.
 
 use complex_bessel::besselj;
 use hps_model::womersley::{
-    fitted_impedance_ratio, impedance_ratio, impedance_ratio_asymptotic, impedance_ratio_bessel,
+    excess_ratio, excess_ratio_reference, fitted_impedance_ratio, impedance_ratio,
+    impedance_ratio_asymptotic, impedance_ratio_bessel, impedance_ratio_reference,
     impedance_ratio_series, rational_impedance_ratio, rational_low_frequency_inertance_ratio,
-    WeightingTerm, ASYMPTOTIC_ALPHA_MIN, FIT_ALPHA_RANGE, SERIES_ALPHA_MAX, WEIGHTING_TERMS,
+    WeightingTerm, ASYMPTOTIC_ALPHA_MIN, FIT_ALPHA_RANGE, SERIES_ALPHA_MAX, TABLE_ALPHA_MAX,
+    TABLE_ALPHA_MIN, TABLE_PIECES_PER_OCTAVE, WEIGHTING_TERMS,
 };
 use num_complex::Complex64;
 use std::f64::consts::{PI, SQRT_2};
 
 const J: Complex64 = Complex64 { re: 0.0, im: 1.0 };
+
+/// A named evaluation of a function of `α`.
+type Evaluation = (&'static str, fn(f64) -> Complex64);
+
+/// The two evaluations of `Z/R_c` that every check of the exact impedance
+/// runs against: the fast table-based one and the exact reference.
+const IMPEDANCES: [Evaluation; 2] = [
+    ("impedance_ratio", impedance_ratio),
+    ("impedance_ratio_reference", impedance_ratio_reference),
+];
+
+/// Same for the excess `Z/R_c − 1 − jα²/8`.
+const EXCESSES: [Evaluation; 2] = [
+    ("excess_ratio", excess_ratio),
+    ("excess_ratio_reference", excess_ratio_reference),
+];
+
+/// `1 + jα²/8`: resistance plus plug-flow inertance, per `R_c`.
+fn plug(alpha: f64) -> Complex64 {
+    Complex64::new(1.0, alpha * alpha / 8.0)
+}
 
 fn rel_err(value: Complex64, reference: Complex64) -> f64 {
     (value - reference).norm() / reference.norm()
@@ -76,15 +100,75 @@ const MPMATH_TABLE: &[(f64, f64, f64)] = &[
 #[test]
 fn exact_matches_mpmath_table() {
     // Reference: MPMATH_TABLE (50-digit mpmath). Tolerance: 1e-13 relative,
-    // for α from 1e-6 to 1e4 (all three branches).
-    let mut worst: f64 = 0.0;
-    for &(alpha, re, im) in MPMATH_TABLE {
-        let err = rel_err(impedance_ratio(alpha), Complex64::new(re, im));
-        assert!(err <= 1e-13, "α = {alpha}: relative error {err:e}");
-        worst = worst.max(err);
+    // for α from 1e-6 to 1e4 (all branches), for the fast evaluation and the
+    // reference alike.
+    for (name, f) in IMPEDANCES {
+        let mut worst: f64 = 0.0;
+        for &(alpha, re, im) in MPMATH_TABLE {
+            let err = rel_err(f(alpha), Complex64::new(re, im));
+            assert!(err <= 1e-13, "{name}, α = {alpha}: relative error {err:e}");
+            worst = worst.max(err);
+        }
+        println!("{name}: worst relative error against mpmath: {worst:e}");
+        assert_eq!(f(0.0), Complex64::new(1.0, 0.0));
     }
-    println!("worst relative error against mpmath: {worst:e}");
-    assert_eq!(impedance_ratio(0.0), Complex64::new(1.0, 0.0));
+}
+
+/// Reference values of the excess Z/R_c − 1 − jα²/8 = −(β/4) J3(β)/J2(β)
+/// computed with mpmath 1.3 at 50 significant digits, rounded to the nearest
+/// f64 (at α = 10 it equals the 50-digit difference (β²/8) J0/J2 − 1 − jα²/8
+/// to all 17 digits):
+/// ```python
+/// mp.mp.dps = 50
+/// b = mp.mpf(a) * mp.expjpi(mp.mpf(-1) / 4)
+/// e = -(b / 4) * mp.besselj(3, b) / mp.besselj(2, b)
+/// ```
+const EXCESS_MPMATH_TABLE: &[(f64, f64, f64)] = &[
+    (1e-06, 8.680555555555554e-28, 4.166666666666666e-14),
+    (0.001, 8.680555555555546e-16, 4.166666666666664e-08),
+    (0.05, 5.4253471810140746e-09, 0.00010416666621455441),
+    (0.1, 8.68055450062708e-08, 0.00041666663773148546),
+    (0.3, 7.03118078692437e-06, 0.003749978906483064),
+    (0.5, 5.424935177088324e-05, 0.010416214592939746),
+    (1.0, 0.0008670021142695802, 0.04163777089530404),
+    (1.5, 0.004367686443879498, 0.0934226698629028),
+    (2.0, 0.013624791193489062, 0.16485432928589336),
+    (3.0, 0.06410031213717177, 0.3559953716762031),
+    (4.1, 0.18497735367803933, 0.6007396181073311),
+    (5.0, 0.32235595291494085, 0.7936303650577482),
+    (7.5, 0.7448232763098847, 1.2728606057026983),
+    (10.0, 1.1757684368293093, 1.7297262145825392),
+    (15.0, 2.0487008206355233, 2.6274125608150793),
+    (20.0, 2.9270860034462576, 3.5177654195407144),
+    (25.0, 3.8076647313885346, 4.405397043338918),
+    (30.0, 4.689342983248902, 5.29172451632421),
+    (32.0, 5.0422069422919105, 5.64603274309866),
+    (35.0, 5.57165042543695, 6.177327126231905),
+    (40.0, 6.45435145604409, 7.062485508465966),
+    (50.0, 8.220462459689518, 8.832016642752489),
+    (75.0, 12.63767113433889, 13.253748954019729),
+    (100.0, 17.05598390990003, 17.674307905049147),
+    (300.0, 52.40911343647526, 53.031898519406255),
+    (1000.0, 176.15202675275447, 176.77636337139674),
+    (3000.0, 529.7051963753383, 530.3299753523859),
+    (10000.0, 1767.141986111999, 1767.7669198160509),
+];
+
+#[test]
+fn excess_matches_mpmath_table() {
+    // Reference: EXCESS_MPMATH_TABLE (50-digit mpmath). Tolerance: 1e-13
+    // relative to the excess itself (not to Z/R_c), for α from 1e-6 to 1e4,
+    // fast and reference; α = 0 gives exactly 0.
+    for (name, f) in EXCESSES {
+        let mut worst: f64 = 0.0;
+        for &(alpha, re, im) in EXCESS_MPMATH_TABLE {
+            let err = rel_err(f(alpha), Complex64::new(re, im));
+            assert!(err <= 1e-13, "{name}, α = {alpha}: relative error {err:e}");
+            worst = worst.max(err);
+        }
+        println!("{name}: worst relative error against mpmath: {worst:e}");
+        assert_eq!(f(0.0), Complex64::new(0.0, 0.0));
+    }
 }
 
 /// Coefficients `c_k` of `(1 − 2 J1(β)/(β J0(β))) / β² = Σ_k c_k β^{2k}`,
@@ -119,19 +203,22 @@ fn exact_matches_small_alpha_series() {
     assert!((c[0] + 1.0 / 8.0).abs() < 1e-16);
     assert!((c[1] + 1.0 / 48.0).abs() < 1e-16);
     assert!((c[2] + 11.0 / 3072.0).abs() < 1e-16);
-    let mut worst: f64 = 0.0;
-    for alpha in log_grid(1e-4, 1.5, 200) {
-        let b2 = beta(alpha) * beta(alpha);
-        let mut sum = Complex64::new(0.0, 0.0);
-        for &ck in c.iter().rev() {
-            sum = sum * b2 + ck;
+    // Fast and reference alike.
+    for (name, f) in IMPEDANCES {
+        let mut worst: f64 = 0.0;
+        for alpha in log_grid(1e-4, 1.5, 200) {
+            let b2 = beta(alpha) * beta(alpha);
+            let mut sum = Complex64::new(0.0, 0.0);
+            for &ck in c.iter().rev() {
+                sum = sum * b2 + ck;
+            }
+            let reference = J * (alpha * alpha / 8.0) / (b2 * sum);
+            let err = rel_err(f(alpha), reference);
+            assert!(err <= 1e-13, "{name}, α = {alpha}: relative error {err:e}");
+            worst = worst.max(err);
         }
-        let reference = J * (alpha * alpha / 8.0) / (b2 * sum);
-        let err = rel_err(impedance_ratio(alpha), reference);
-        assert!(err <= 1e-13, "α = {alpha}: relative error {err:e}");
-        worst = worst.max(err);
+        println!("{name}: worst relative error against the small-α series: {worst:e}");
     }
-    println!("worst relative error against the small-α series: {worst:e}");
 }
 
 /// `J0(β)` and `J1(β)` from their power series, summed in `f64` (accurate
@@ -161,16 +248,22 @@ fn exact_matches_bessel_power_series() {
     // Tolerance: 1e-11 relative for α in [0.3, 15] (the cancellation in
     // 1 − 2J1/(βJ0) costs a factor 8/α² ≈ 90 at α = 0.3; the series loses a
     // factor ~e^{α(1 − 1/√2)} ≈ 80 at α = 15).
-    let mut worst: f64 = 0.0;
+    // Fast and reference alike.
+    let mut worst = [0.0f64; 2];
     for alpha in log_grid(0.3, 15.0, 300) {
         let b = beta(alpha);
         let (j0, j1) = bessel_j0_j1_power_series(b);
         let reference = J * (alpha * alpha / 8.0) / (1.0 - 2.0 * j1 / (b * j0));
-        let err = rel_err(impedance_ratio(alpha), reference);
-        assert!(err <= 1e-11, "α = {alpha}: relative error {err:e}");
-        worst = worst.max(err);
+        for (k, (name, f)) in IMPEDANCES.into_iter().enumerate() {
+            let err = rel_err(f(alpha), reference);
+            assert!(err <= 1e-11, "{name}, α = {alpha}: relative error {err:e}");
+            worst[k] = worst[k].max(err);
+        }
     }
-    println!("worst relative error against the J0/J1 power series: {worst:e}");
+    println!(
+        "worst relative error against the J0/J1 power series (fast, reference): {:e}, {:e}",
+        worst[0], worst[1]
+    );
 }
 
 /// The first `count` zeros of `J2`, from McMahon's expansion refined by
@@ -251,16 +344,22 @@ fn exact_matches_zielke_weighting_sum() {
     let rayleigh = richardson(partial_sums(&|n| Complex64::new(1.0 / n, 0.0)));
     assert!((rayleigh.re - 1.0 / 12.0).abs() < 1e-12, "{rayleigh}");
 
-    let mut worst: f64 = 0.0;
+    // Fast and reference alike.
+    let mut worst = [0.0f64; 2];
     for alpha in log_grid(0.05, 100.0, 60) {
         let s = J * alpha * alpha;
         let kernel = richardson(partial_sums(&|n| s / (s + n)));
         let reference = 1.0 + s / 8.0 + 0.5 * kernel;
-        let err = rel_err(impedance_ratio(alpha), reference);
-        assert!(err <= 1e-9, "α = {alpha}: relative error {err:e}");
-        worst = worst.max(err);
+        for (k, (name, f)) in IMPEDANCES.into_iter().enumerate() {
+            let err = rel_err(f(alpha), reference);
+            assert!(err <= 1e-9, "{name}, α = {alpha}: relative error {err:e}");
+            worst[k] = worst[k].max(err);
+        }
     }
-    println!("worst relative error against the Zielke sum: {worst:e}");
+    println!(
+        "worst relative error against the Zielke sum (fast, reference): {:e}, {:e}",
+        worst[0], worst[1]
+    );
 }
 
 // ---------------------------------------------------------------------------
@@ -273,17 +372,42 @@ fn small_alpha_limit() {
     // resistance and 4/3 of the plug-flow inertance). Tolerance: 1e-9 at
     // α = 1e-3, both for the complex value and for the inertance alone
     // (Im Z/R_c)/(α²/6); and for the next real term α⁴/1152 at α = 0.01.
-    let alpha: f64 = 1e-3;
-    let z = impedance_ratio(alpha);
-    let limit = Complex64::new(1.0, alpha * alpha / 6.0);
-    assert!(rel_err(z, limit) <= 1e-9, "{z}");
-    assert!((z.im / (alpha * alpha / 6.0) - 1.0).abs() <= 1e-9, "{z}");
-    let alpha: f64 = 1e-2;
-    let z = impedance_ratio(alpha);
-    assert!(
-        ((z.re - 1.0) / (alpha.powi(4) / 1152.0) - 1.0).abs() <= 1e-3,
-        "{z}"
-    );
+    // Fast and reference alike.
+    for (name, f) in IMPEDANCES {
+        let alpha: f64 = 1e-3;
+        let z = f(alpha);
+        let limit = Complex64::new(1.0, alpha * alpha / 6.0);
+        assert!(rel_err(z, limit) <= 1e-9, "{name}: {z}");
+        assert!(
+            (z.im / (alpha * alpha / 6.0) - 1.0).abs() <= 1e-9,
+            "{name}: {z}"
+        );
+        let alpha: f64 = 1e-2;
+        let z = f(alpha);
+        assert!(
+            ((z.re - 1.0) / (alpha.powi(4) / 1152.0) - 1.0).abs() <= 1e-3,
+            "{name}: {z}"
+        );
+    }
+}
+
+#[test]
+fn small_alpha_excess_limit() {
+    // Reference: excess = jα²/24 + α⁴/1152 − jα⁶/34560 + O(α⁸) (the
+    // neglected terms are at most α⁴/1440 ≤ 7e-16 relative here; from
+    // (t/6)(1 − t/12 + t²/90 − …), t = jα²/4). Tolerance: 1e-12
+    // relative on each part separately, at α = 1e-6, 1e-4, 1e-3 (where the
+    // difference impedance_ratio − 1 − jα²/8 has lost 12, 8 and 6 digits
+    // of its imaginary part and all of its real part): fast and reference.
+    for (name, f) in EXCESSES {
+        for alpha in [1e-6f64, 1e-4, 1e-3] {
+            let e = f(alpha);
+            let im = alpha * alpha / 24.0;
+            let re = alpha.powi(4) / 1152.0;
+            assert!((e.im / im - 1.0).abs() <= 1e-12, "{name}, α = {alpha}: {e}");
+            assert!((e.re / re - 1.0).abs() <= 1e-12, "{name}, α = {alpha}: {e}");
+        }
+    }
 }
 
 #[test]
@@ -297,21 +421,31 @@ fn large_alpha_asymptote() {
     // after the 1/α terms, scaled by α² (resistance) and α³ (reactance),
     // match 15/8 and −15√2/8 to within 2/α² and 4/α, at α = 30, 100, 1e3, 1e4
     // (the first in the Bessel branch, the others in the asymptotic one).
-    for alpha in [30.0, 100.0, 1e3, 1e4] {
-        let z = impedance_ratio(alpha);
+    // Fast and reference alike.
+    for (alpha, (name, f)) in [30.0, 100.0, 1e3, 1e4]
+        .into_iter()
+        .flat_map(|a| IMPEDANCES.map(|f| (a, f)))
+    {
+        let z = f(alpha);
         let resistance = z.re / (alpha / (4.0 * SQRT_2));
         let reactance = z.im / (alpha * alpha / 8.0);
-        assert!((resistance - 1.0).abs() <= 2.2 / alpha, "α = {alpha}");
-        assert!((reactance - 1.0).abs() <= 1.5 / alpha, "α = {alpha}");
+        assert!(
+            (resistance - 1.0).abs() <= 2.2 / alpha,
+            "{name}, α = {alpha}"
+        );
+        assert!(
+            (reactance - 1.0).abs() <= 1.5 / alpha,
+            "{name}, α = {alpha}"
+        );
         let r_rest = (resistance - 1.0 - 1.5 * SQRT_2 / alpha) * alpha.powi(2);
         let x_rest = (reactance - 1.0 - SQRT_2 / alpha) * alpha.powi(3);
         assert!(
             (r_rest - 15.0 / 8.0).abs() <= 2.0 / alpha.powi(2),
-            "α = {alpha}: {r_rest}"
+            "{name}, α = {alpha}: {r_rest}"
         );
         assert!(
             (x_rest + 15.0 * SQRT_2 / 8.0).abs() <= 4.0 / alpha,
-            "α = {alpha}: {x_rest}"
+            "{name}, α = {alpha}: {x_rest}"
         );
     }
 }
@@ -326,8 +460,13 @@ fn spec_example_points() {
     for (d, alpha_spec, re_spec) in [(0.010, 4.1, 1.19), (0.020, 8.3, 1.88), (0.030, 12.4, 2.59)] {
         let alpha = 0.5 * d * (omega / nu).sqrt();
         assert!((alpha - alpha_spec).abs() <= 0.05, "d = {d}: α = {alpha}");
-        let re = impedance_ratio(alpha).re;
-        assert!((re - re_spec).abs() <= 0.005, "d = {d}: Re Z/R_c = {re}");
+        for (name, f) in IMPEDANCES {
+            let re = f(alpha).re;
+            assert!(
+                (re - re_spec).abs() <= 0.005,
+                "{name}, d = {d}: Re Z/R_c = {re}"
+            );
+        }
     }
 }
 
@@ -335,23 +474,108 @@ fn spec_example_points() {
 // 5. Continuity of the branches
 // ---------------------------------------------------------------------------
 
+/// Largest relative jump of `f` between the f64 just below `switch`,
+/// `switch` itself and the f64 just above it.
+fn jump(f: fn(f64) -> Complex64, switch: f64) -> f64 {
+    let below = f64::from_bits(switch.to_bits() - 1);
+    let above = f64::from_bits(switch.to_bits() + 1);
+    let (zb, zs, za) = (f(below), f(switch), f(above));
+    rel_err(zb, zs).max(rel_err(za, zs)).max(rel_err(zb, za))
+}
+
 #[test]
 fn continuous_across_switch_points() {
-    // Reference: the function itself on either side of each switch point
-    // (the largest f64 below it and the switch point itself / the smallest
-    // f64 above it). Tolerance: 1e-10 relative (observed ≈1e-15).
+    // Reference: the function itself on either side of each switch point of
+    // the reference evaluations (the largest f64 below it and the switch
+    // point itself / the smallest f64 above it). Tolerance: 1e-10 relative
+    // (observed ≈1e-15), for the impedance and for the excess.
     for switch in [SERIES_ALPHA_MAX, ASYMPTOTIC_ALPHA_MIN] {
-        let below = f64::from_bits(switch.to_bits() - 1);
-        let above = f64::from_bits(switch.to_bits() + 1);
-        let (zb, zs, za) = (
-            impedance_ratio(below),
-            impedance_ratio(switch),
-            impedance_ratio(above),
-        );
-        assert!(rel_err(zb, zs) <= 1e-10, "at {switch}: {zb} vs {zs}");
-        assert!(rel_err(za, zs) <= 1e-10, "at {switch}: {za} vs {zs}");
-        assert!(rel_err(zb, za) <= 1e-10, "at {switch}: {zb} vs {za}");
+        for (name, f) in [IMPEDANCES[1], EXCESSES[1]] {
+            let err = jump(f, switch);
+            assert!(err <= 1e-10, "{name} at {switch}: jump {err:e}");
+        }
     }
+}
+
+/// Every switch point of the fast evaluation: the ends of the table and the
+/// boundaries `2^e (1 + i/P)` of its pieces.
+fn table_boundaries() -> Vec<f64> {
+    let mut points = Vec::new();
+    let mut octave = TABLE_ALPHA_MIN;
+    while octave < TABLE_ALPHA_MAX {
+        let p = TABLE_PIECES_PER_OCTAVE;
+        points.extend((0..p).map(|i| octave * (1.0 + i as f64 / p as f64)));
+        octave *= 2.0;
+    }
+    points.push(TABLE_ALPHA_MAX);
+    points
+}
+
+#[test]
+fn fast_continuous_at_piece_boundaries() {
+    // Reference: the fast functions themselves on either side of every piece
+    // boundary (as above: previous f64, the boundary, next f64), including
+    // the switches to the small-α series at TABLE_ALPHA_MIN and to the Hankel
+    // series at TABLE_ALPHA_MAX. Tolerance: 1e-13 relative for the impedance
+    // and for the excess (each side is within ≈3e-15 of the exact value,
+    // which itself moves by ≈4e-16 between neighbouring f64; observed ≈2e-15).
+    let points = table_boundaries();
+    assert_eq!(points.len(), 5 * TABLE_PIECES_PER_OCTAVE + 1);
+    let mut worst = [0.0f64; 2];
+    for &switch in &points {
+        for (k, (name, f)) in [IMPEDANCES[0], EXCESSES[0]].into_iter().enumerate() {
+            let err = jump(f, switch);
+            assert!(err <= 1e-13, "{name} at {switch}: jump {err:e}");
+            worst[k] = worst[k].max(err);
+        }
+    }
+    println!(
+        "largest jump at the piece boundaries (impedance, excess): {:e}, {:e}",
+        worst[0], worst[1]
+    );
+}
+
+#[test]
+fn fast_matches_reference_on_dense_grid() {
+    // Reference: impedance_ratio_reference and excess_ratio_reference (exact;
+    // verified against mpmath above) on 20 001 log-spaced α in [1e-6, 1e4]
+    // and 2 001 more in [1e4, 1e8]. Tolerance: 1e-12 relative for the
+    // impedance and 1e-10 relative (to the excess itself) for the excess
+    // (observed ≈1.5e-15 and ≈3e-15). The fast impedance is also exactly
+    // 1 + jα²/8 + the fast excess.
+    let mut worst = [0.0f64; 2];
+    let grid = log_grid(1e-6, 1e4, 20_001);
+    for alpha in grid.into_iter().chain(log_grid(1e4, 1e8, 2_001)) {
+        let (z, e) = (impedance_ratio(alpha), excess_ratio(alpha));
+        let err_z = rel_err(z, impedance_ratio_reference(alpha));
+        let err_e = rel_err(e, excess_ratio_reference(alpha));
+        assert!(err_z <= 1e-12, "α = {alpha}: impedance error {err_z:e}");
+        assert!(err_e <= 1e-10, "α = {alpha}: excess error {err_e:e}");
+        assert_eq!(z, Complex64::new(1.0 + e.re, alpha * alpha / 8.0 + e.im));
+        worst[0] = worst[0].max(err_z);
+        worst[1] = worst[1].max(err_e);
+    }
+    println!(
+        "fast vs reference, worst relative error (impedance, excess): {:e}, {:e}",
+        worst[0], worst[1]
+    );
+}
+
+#[test]
+fn excess_reference_consistent_with_impedance_reference() {
+    // Reference: impedance_ratio_reference − 1 − jα²/8, computed by
+    // subtraction, which is exact up to rounding of size ε |Z/R_c|.
+    // Tolerance: the difference from excess_ratio_reference is at most
+    // 1e-14 |Z/R_c| (observed ≈1e-15) on 2 000 log-spaced α in [1e-3, 1e6].
+    let mut worst: f64 = 0.0;
+    for alpha in log_grid(1e-3, 1e6, 2_000) {
+        let z = impedance_ratio_reference(alpha);
+        let e = excess_ratio_reference(alpha);
+        let err = (z - plug(alpha) - e).norm() / z.norm();
+        assert!(err <= 1e-14, "α = {alpha}: {err:e}");
+        worst = worst.max(err);
+    }
+    println!("reference excess vs reference impedance − 1 − jα²/8: {worst:e} |Z/R_c|");
 }
 
 #[test]
