@@ -71,6 +71,40 @@ pub enum RunStatus {
     IntegratorFailed { time: f64, reason: String },
 }
 
+impl RunStatus {
+    /// True if the run reached its end time; any other status means the
+    /// histories stop early and no result may be computed from them.
+    pub fn is_finished(&self) -> bool {
+        matches!(self, RunStatus::Finished)
+    }
+
+    /// The time at which a run that did not finish stopped, s (None if it
+    /// finished).
+    pub fn stopped_at(&self) -> Option<f64> {
+        match self {
+            RunStatus::Finished => None,
+            RunStatus::GasBottomedOut { time, .. } | RunStatus::IntegratorFailed { time, .. } => {
+                Some(*time)
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for RunStatus {
+    /// How the run ended, without the time (see [`RunStatus::stopped_at`]):
+    /// `finished`, `GasBottomedOut (unit M)` or
+    /// `IntegratorFailed (MaxStepsReached)`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunStatus::Finished => write!(f, "finished"),
+            RunStatus::GasBottomedOut { unit, .. } => write!(f, "GasBottomedOut (unit {unit})"),
+            RunStatus::IntegratorFailed { reason, .. } => {
+                write!(f, "IntegratorFailed ({reason})")
+            }
+        }
+    }
+}
+
 /// Something a run noticed, with the time it happened (to step resolution).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Event {

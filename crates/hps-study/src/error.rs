@@ -1,7 +1,10 @@
 //! Typed errors of hps-study: bad settings name the field, the value and what
 //! was expected; failures of the lower layers are passed on with their own
-//! messages. Numerical outcomes (a fixed point that did not converge, a run
-//! that stopped early) are data in the results, never errors.
+//! messages. Numerical outcomes that still give a result (a fixed point that
+//! did not converge, Reynolds numbers above the laminar limit) are data in the
+//! results; a simulation run that stopped before its end time gives no result
+//! and is an error ([`StudyError::RunFailed`]) wherever a table or a measure
+//! would be computed from it.
 
 /// Why a study could not be computed.
 #[derive(Debug, thiserror::Error)]
@@ -35,6 +38,20 @@ pub enum StudyError {
     /// The nonlinear simulation could not start.
     #[error("simulation: {0}")]
     Sim(#[from] hps_sim::SimError),
+    /// A simulation run stopped before its end time (integrator failure, gas
+    /// bottoming out): its histories are incomplete, so nothing is computed
+    /// from them.
+    #[error("{design}: the {run} stopped at t = {time_s:.3} s ({status}); no result is computed from an incomplete run")]
+    RunFailed {
+        /// The design's label, e.g. `d = 10 mm`.
+        design: String,
+        /// Which run, e.g. `bump run` or `time-domain run at 90 km/h`.
+        run: String,
+        /// When it stopped, s.
+        time_s: f64,
+        /// How it ended (the run status).
+        status: String,
+    },
     /// The linear time-domain integration failed.
     #[error("linear integration: {0}")]
     Integrator(String),

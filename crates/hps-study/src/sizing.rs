@@ -69,7 +69,7 @@ use hps_metrics::QuadConfig;
 use hps_model::{solve_statics, Model, StaticCase, Vehicle};
 use hps_optim::{knee, solve, Bounds, IterationRecord, Knee, Problem, ScpSettings, ScpStatus};
 use hps_road::{Band, RoadClass, Speed, SpeedBump};
-use hps_sim::{bump_protocol, simulate, RunStatus, SimSettings, REYNOLDS_LIMIT};
+use hps_sim::{bump_protocol, simulate, SimSettings, REYNOLDS_LIMIT};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -89,9 +89,14 @@ pub const GAS_VOLUME_SCALE_M3: f64 = 5e-4;
 /// `s/s_ref + δ D/D_ref`, the dynamic one `D/D_ref + δ s/s_ref`.
 pub const SIZING_ANCHOR_WEIGHT: f64 = 1e-4;
 
-/// Why a sizing study could not be computed. Numerical outcomes (a solve
-/// that hit its iteration limit, an infeasible design, a bump run that
-/// stopped early) are data in the results, never errors.
+/// Why a sizing study could not be computed. Numerical outcomes of the
+/// candidates the search visits (a solve that hit its iteration limit, an
+/// infeasible design, a bump run that stopped early) are data that steer the
+/// search; but a design *reported* as a result (the weighted optimum, the
+/// paper's designs, the schedule's fixed and bump designs, the schedule rows)
+/// must come from complete evaluations, otherwise the driver returns
+/// [`StudyError::RunFailed`] (inside [`SizingError::Study`]) or
+/// [`SizingError::Evaluation`].
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SizingError {
@@ -119,12 +124,35 @@ pub enum SizingError {
     /// The base vehicle has no conductor, so there is no diameter to size.
     #[error("vehicle {vehicle:?} has no conductor: there is no diameter to size")]
     NoConductor { vehicle: String },
-    /// A failure of the study layer (vehicle, road, group).
+    /// A design reported as a result could not be evaluated completely.
+    #[error("{design}: the measures could not be evaluated ({why}); no result is reported from an incomplete evaluation")]
+    Evaluation { design: String, why: String },
+    /// A failure of the study layer (vehicle, road, group, a run that stopped early).
     #[error(transparent)]
     Study(#[from] StudyError),
     /// The optimiser rejected its input.
     #[error("optimiser: {0}")]
     Optim(#[from] hps_optim::OptimError),
+}
+
+/// Checks that measures reported as a result come from complete runs.
+fn reported(m: &SizingMeasures) -> Result<(), SizingError> {
+    if let Some(b) = m.bump.as_ref().filter(|b| !b.finished) {
+        return Err(StudyError::RunFailed {
+            design: m.label.clone(),
+            run: "bump run".into(),
+            time_s: b.stopped_at_s.unwrap_or(f64::NAN),
+            status: b.stop_reason.clone(),
+        }
+        .into());
+    }
+    if let Some(why) = &m.failure {
+        return Err(SizingError::Evaluation {
+            design: m.label.clone(),
+            why: why.clone(),
+        });
+    }
+    Ok(())
 }
 
 fn setting(field: &'static str, value: f64, expected: &'static str) -> SizingError {
@@ -478,6 +506,12 @@ pub struct BumpMeasures {
     pub finished: bool,
     /// How it ended (`Finished`, or why not).
     pub status: String,
+    /// When a run that did not finish stopped, s (absent if it finished).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped_at_s: Option<f64>,
+    /// How it ended, without the time (`RunStatus`'s display form).
+    #[serde(skip)]
+    pub stop_reason: String,
     /// Peak tyre force per axle, N (parabolic refinement of the samples).
     pub peak_tyre_force_n: Vec<f64>,
     /// `(F̂_first − F̂_last) / mean` over the group, signed (fraction): which
@@ -886,8 +920,10 @@ impl<'a> Evaluator<'a> {
             .sum::<f64>()
             / self.group.len() as f64;
         Ok(BumpMeasures {
-            finished: run.status == RunStatus::Finished,
+            finished: run.status.is_finished(),
             status: format!("{:?}", run.status),
+            stopped_at_s: run.status.stopped_at(),
+            stop_reason: run.status.to_string(),
             signed_imbalance: (peak_tyre_force_n[first] - peak_tyre_force_n[last]) / mean,
             peak_tyre_force_n,
             max_reynolds: h.reynolds.iter().map(peak).collect(),
@@ -1286,7 +1322,8 @@ pub struct WeightedOptimum {
 /// the module docs; normalisation per [`SizingSettings::normalisation`]).
 ///
 /// # Errors
-/// Invalid settings or weight (named), or a degenerate normalisation.
+/// Invalid settings or weight (named), a degenerate normalisation, or an
+/// optimum whose evaluation is incomplete (see [`SizingError`]).
 pub fn optimise_weighted(
     base: &Vehicle,
     settings: &SizingSettings,
@@ -1305,6 +1342,7 @@ pub fn optimise_weighted(
         static_cap: None,
     };
     let run = run_scalarised(&ev, &scal, &grid, settings.starts)?;
+    reported(&run.measures)?;
     Ok(WeightedOptimum {
         weight,
         normalisation: norm,
@@ -1410,7 +1448,8 @@ const FRONT_TOL: f64 = 1e-6;
 /// of the Reynolds-feasible set (module docs).
 ///
 /// # Errors
-/// Invalid settings, `n_points < 2`, or a degenerate normalisation.
+/// Invalid settings, `n_points < 2`, a degenerate normalisation, or one of
+/// the paper's designs whose evaluation is incomplete (see [`SizingError`]).
 pub fn pareto(
     base: &Vehicle,
     settings: &SizingSettings,
@@ -1485,7 +1524,11 @@ pub fn pareto(
         .iter()
         .map(|p| (p.measures.static_measure, p.measures.dynamic_percent))
         .collect();
-    let paper_designs = Design::paper().par_iter().map(|d| ev.design(d)).collect();
+    let paper_designs: Vec<SizingMeasures> =
+        Design::paper().par_iter().map(|d| ev.design(d)).collect();
+    for m in &paper_designs {
+        reported(m)?;
+    }
     Ok(SizingFront {
         knee: knee(&pairs),
         points,
@@ -1600,7 +1643,8 @@ pub struct Schedule {
 /// keep the base values.
 ///
 /// # Errors
-/// Invalid settings.
+/// Invalid settings, or a reported design (best fixed, bump, a row) whose
+/// evaluation is incomplete (see [`SizingError`]).
 pub fn semi_active_schedule(
     base: &Vehicle,
     settings: &SizingSettings,
@@ -1684,6 +1728,14 @@ pub fn semi_active_schedule(
         })
         .collect::<Result<Vec<_>, SizingError>>()?;
     let bump = grid[s1.grid_points - 1].1.clone();
+    reported(&fixed.measures)?;
+    reported(&bump)?;
+    if let Some(r) = rows.iter().find(|r| !r.dlsc_percent.is_finite()) {
+        return Err(SizingError::Evaluation {
+            design: format!("schedule at class {} and {} km/h", r.class, r.speed_kmh),
+            why: "no diameter gave a finite tandem DLSC".into(),
+        });
+    }
     let bump_met = bump.feasible(tol) && bump.static_measure <= limit;
     let n = rows.len() as f64;
     Ok(Schedule {

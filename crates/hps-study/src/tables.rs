@@ -7,7 +7,7 @@
 use hps_metrics::QuadConfig;
 use hps_model::{Model, Vehicle};
 use hps_road::{Band, RoadClass, Speed, SpeedBump};
-use hps_sim::{bump_protocol, simulate, RunStatus, SimSettings, REYNOLDS_LIMIT};
+use hps_sim::{bump_protocol, simulate, SimSettings, REYNOLDS_LIMIT};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -110,7 +110,9 @@ pub struct Table2 {
 /// Peak tyre forces of one design over the bump of `settings`.
 ///
 /// # Errors
-/// Invalid bump or simulation settings.
+/// Invalid bump or simulation settings, or [`StudyError::RunFailed`] if the
+/// run stopped before its end time (its peaks would be those of a partial
+/// history).
 pub fn bump_peaks(
     model: &Model,
     design: &Design,
@@ -125,6 +127,14 @@ pub fn bump_peaks(
         settings.settle_s,
     )?;
     let run = simulate(model, &inputs, t_end, &settings.sim, &mut |_| {})?;
+    if let Some(time_s) = run.status.stopped_at() {
+        return Err(StudyError::RunFailed {
+            design: design.label(),
+            run: "bump run".into(),
+            time_s,
+            status: run.status.to_string(),
+        });
+    }
     let paper = (model.axles.len() == 3)
         .then(|| design.paper_column())
         .flatten();
@@ -156,7 +166,7 @@ pub fn bump_peaks(
         max_reynolds: max_re,
         reynolds_above_laminar_limit: max_re.is_some_and(|r| r > REYNOLDS_LIMIT),
         min_p1_abs_kpa: run.summary.min_p1_abs.iter().map(|p| p.0 * 1e-3).collect(),
-        finished: run.status == RunStatus::Finished,
+        finished: run.status.is_finished(),
         status: format!("{:?}", run.status),
         warnings: run.warnings(model, &settings.sim),
     })
@@ -233,7 +243,7 @@ pub struct Table3Cell {
     /// Spectral DLSC under the stochastic linearisation at this road and speed, %.
     pub spectral_dlsc_percent: f64,
     /// Time-domain DLSC of the nonlinear model on the seeded road, % (None if
-    /// not run, or the run stopped early).
+    /// not run; a run that stopped early is an error, not a cell).
     pub time_domain_dlsc_percent: Option<f64>,
     /// The paper's value, %.
     pub paper_dlsc_percent: Option<f64>,
@@ -264,7 +274,8 @@ pub struct Table3 {
 /// stochastic linearisation there, and optionally time domain (nonlinear).
 ///
 /// # Errors
-/// [`StudyError::NoGroup`], invalid settings, or a failure of the analyses.
+/// [`StudyError::NoGroup`], invalid settings, a failure of the analyses, or
+/// [`StudyError::RunFailed`] if the time-domain run stopped before its end.
 pub fn table3_cell(
     model: &Model,
     design: &Design,
@@ -313,14 +324,18 @@ pub fn table3_cell(
         };
         let td =
             time_domain_load_sharing(model, &protocol, &Dynamics::Nonlinear(settings.sim.clone()))?;
+        if !td.finished {
+            return Err(StudyError::RunFailed {
+                design: design.label(),
+                run: format!("time-domain run at {speed_kmh} km/h"),
+                time_s: td.stopped_at_s.unwrap_or(f64::NAN),
+                status: td.status,
+            });
+        }
         cell.time_domain_dlsc_percent = td.groups.first().map(|g| g.dlsc_percent);
         cell.time_domain_dlc_percent = td.axles.iter().map(|a| a.dlc_percent).collect();
         cell.max_reynolds = td.max_reynolds.iter().copied().reduce(f64::max);
         cell.warnings = td.warnings;
-        if !td.finished {
-            cell.warnings
-                .push(format!("time-domain run stopped early: {}", td.status));
-        }
     }
     Ok(cell)
 }

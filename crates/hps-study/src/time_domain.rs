@@ -156,6 +156,9 @@ pub struct TimeDomainLoadSharing {
     /// `groups` are empty and `status` says why.
     pub finished: bool,
     pub status: String,
+    /// When a run that did not finish stopped, s (None if it finished);
+    /// `status` says how it ended.
+    pub stopped_at_s: Option<f64>,
     pub axles: Vec<TimeAxle>,
     pub groups: Vec<TimeGroup>,
     /// Highest conductor Reynolds number per conductor over the whole run
@@ -217,6 +220,7 @@ pub fn time_domain_load_sharing(
         n_samples: n,
         finished: false,
         status: String::new(),
+        stopped_at_s: None,
         axles: Vec::new(),
         groups: Vec::new(),
         max_reynolds: Vec::new(),
@@ -240,8 +244,16 @@ pub fn time_domain_load_sharing(
                     out.status = "finished".into();
                     Some(h.iter().map(|f| f[first..first + n].to_vec()).collect())
                 }
+                RunStatus::Finished => {
+                    // Finished, yet a sample is missing (an output could not
+                    // be evaluated there): the window is incomplete.
+                    out.status = "finished with samples missing from the analysed window".into();
+                    out.stopped_at_s = Some(run.histories.time.last().copied().unwrap_or(0.0));
+                    None
+                }
                 other => {
-                    out.status = format!("{other:?}");
+                    out.status = other.to_string();
+                    out.stopped_at_s = other.stopped_at();
                     None
                 }
             }
@@ -253,8 +265,9 @@ pub fn time_domain_load_sharing(
                     out.status = "finished".into();
                     Some(f)
                 }
-                Err(status) => {
+                Err((status, t)) => {
                     out.status = status;
+                    out.stopped_at_s = Some(t);
                     None
                 }
             }
@@ -332,8 +345,11 @@ impl<R: RoadProfile> OdeSystem for LinearDriven<'_, R> {
     }
 }
 
+/// How and when a linear run stopped early: the integrator status and the time, s.
+type Stopped = (String, f64);
+
 /// Total tyre forces of the linear model at samples `first .. first + n`
-/// (rate `fs`), or the integrator's status if it stopped early.
+/// (rate `fs`), or the integrator's status and time if it stopped early.
 fn linear_run<R: RoadProfile>(
     model: &Model,
     valve: &ValveLinearisation,
@@ -341,7 +357,7 @@ fn linear_run<R: RoadProfile>(
     first: usize,
     n: usize,
     fs: f64,
-) -> Result<Result<Vec<Vec<f64>>, String>, StudyError> {
+) -> Result<Result<Vec<Vec<f64>>, Stopped>, StudyError> {
     let lin = linearise(model, valve, OutputSet::tyre_forces_only())?;
     let ss = &lin.state_space;
     let (c, d, e) = (ss.c(), ss.d(), ss.e());
@@ -401,7 +417,7 @@ fn linear_run<R: RoadProfile>(
         .map_err(|e| StudyError::Integrator(e.to_string()))?
     };
     if outcome.status != Status::Finished || forces[0].len() != n {
-        return Ok(Err(format!("{:?} at t = {} s", outcome.status, outcome.t)));
+        return Ok(Err((format!("{:?}", outcome.status), outcome.t)));
     }
     Ok(Ok(forces))
 }

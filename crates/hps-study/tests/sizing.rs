@@ -403,3 +403,28 @@ fn bad_settings_name_the_value() {
     let e = sizing_measures(&b.unconnected(), &SizingSettings::default(), &[0.02]).unwrap_err();
     assert!(matches!(e, SizingError::NoConductor { .. }), "{e}");
 }
+
+/// A reported optimum must come from complete runs: with every bump run
+/// stopping early (gas margin 0.9999), the weighted optimum is an error that
+/// names the design, not a table of NaNs.
+#[test]
+fn an_optimum_from_failed_bump_runs_is_an_error() {
+    let mut s = cheap();
+    s.bump.sim.gas_margin = 0.9999;
+    s.normalisation = Normalisation::Given {
+        static_ref: 0.1,
+        dynamic_ref_percent: 5.0,
+    };
+    let e = optimise_weighted(&base(), &s, 0.5).unwrap_err();
+    assert!(
+        matches!(
+            &e,
+            SizingError::Study(StudyError::RunFailed { run, status, .. })
+                if run == "bump run" && status.starts_with("GasBottomedOut")
+        ),
+        "{e}"
+    );
+    // Without a given normalisation the grid's NaN reference stops it first.
+    s.normalisation = Normalisation::AtDiameterBounds;
+    assert!(optimise_weighted(&base(), &s, 0.5).is_err());
+}

@@ -469,3 +469,67 @@ fn bad_settings_name_the_value() {
     );
     assert_eq!(paper_table3(&Design::ConductorDiameter(0.025), 90.0), None);
 }
+
+/// Settings under which every nonlinear run stops early: the gas "bottoms
+/// out" as soon as 0.01 % of V30 is used (the bump or road compresses it).
+fn stopping_sim() -> SimSettings {
+    SimSettings {
+        gas_margin: 0.9999,
+        ..SimSettings::default()
+    }
+}
+
+/// A run that stops early gives no Table 2 row and no Table 3 cell: the
+/// error names the design, the run, the time and the status.
+#[test]
+fn a_run_that_stops_early_is_an_error_not_a_table_entry() {
+    let bump = BumpSettings {
+        sim: stopping_sim(),
+        ..BumpSettings::default()
+    };
+    let e = table2(&base(), &[Design::ConductorDiameter(0.02)], &bump).unwrap_err();
+    let StudyError::RunFailed {
+        design,
+        run,
+        time_s,
+        status,
+    } = &e
+    else {
+        panic!("expected RunFailed, got {e}");
+    };
+    assert_eq!(design, "d = 20 mm");
+    assert_eq!(run, "bump run");
+    // The front axle reaches the bump at 0.5 s; the run ends at 8.9 s.
+    assert!(*time_s > 0.5 && *time_s < 2.0, "{time_s}");
+    assert!(status.starts_with("GasBottomedOut"), "{status}");
+    assert!(e
+        .to_string()
+        .contains("d = 20 mm: the bump run stopped at t = "));
+
+    let t3 = Table3Settings {
+        sim: stopping_sim(),
+        speeds_kmh: vec![60.0],
+        length_m: 100.0,
+        ..Table3Settings::default()
+    };
+    let e = table3_cell(&model(Design::Unconnected), &Design::Unconnected, 60.0, &t3).unwrap_err();
+    let StudyError::RunFailed {
+        design,
+        run,
+        status,
+        time_s,
+    } = &e
+    else {
+        panic!("expected RunFailed, got {e}");
+    };
+    assert_eq!(design, "unconnected");
+    assert_eq!(run, "time-domain run at 60 km/h");
+    assert!(status.starts_with("GasBottomedOut"), "{status}");
+    assert!(time_s.is_finite() && *time_s < 3.0, "{time_s}");
+    // Spectral only, the same settings give a cell.
+    let spectral = Table3Settings {
+        time_domain: false,
+        ..t3
+    };
+    assert!(table3(&base(), &[Design::Unconnected], &spectral).is_ok());
+}
