@@ -40,21 +40,39 @@ impl DesignArgs {
 }
 
 /// Parses a `--designs` list: `unconnected` and/or conductor diameters in mm.
+/// The list must not be empty, and no design may appear twice (diameters
+/// compared in m to a relative 1e-9, and by their label, which is resolved to
+/// 1 µm): two equal designs would overwrite each other's rows and files.
 pub fn parse_designs(s: &str) -> Result<Vec<Design>> {
-    s.split(',')
-        .map(|t| t.trim())
-        .filter(|t| !t.is_empty())
-        .map(|t| {
-            if t.eq_ignore_ascii_case("unconnected") {
-                Ok(Design::Unconnected)
-            } else {
-                match t.parse::<f64>() {
-                    Ok(d) if d.is_finite() && d > 0.0 => Ok(Design::ConductorDiameter(d * 1e-3)),
-                    _ => bail!("--designs: `{t}` is neither `unconnected` nor a positive conductor diameter in mm"),
-                }
+    let mut out: Vec<(String, Design)> = Vec::new();
+    for t in s.split(',').map(str::trim).filter(|t| !t.is_empty()) {
+        let d = if t.eq_ignore_ascii_case("unconnected") {
+            Design::Unconnected
+        } else {
+            match t.parse::<f64>() {
+                Ok(d) if d.is_finite() && d > 0.0 => Design::ConductorDiameter(d * 1e-3),
+                _ => bail!("--designs: `{t}` is neither `unconnected` nor a positive conductor diameter in mm"),
             }
-        })
-        .collect()
+        };
+        let same = |e: &Design| match (e, &d) {
+            (Design::Unconnected, Design::Unconnected) => true,
+            (Design::ConductorDiameter(a), Design::ConductorDiameter(b)) => {
+                (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
+            }
+            _ => false,
+        };
+        if let Some((first, e)) = out.iter().find(|(_, e)| same(e) || e.label() == d.label()) {
+            bail!(
+                "--designs `{s}`: `{t}` repeats `{first}` (both are {}); expected each design once",
+                e.label()
+            );
+        }
+        out.push((t.to_string(), d));
+    }
+    if out.is_empty() {
+        bail!("--designs `{s}` is empty: expected `unconnected` and/or conductor diameters in mm, comma separated");
+    }
+    Ok(out.into_iter().map(|(_, d)| d).collect())
 }
 
 /// Parses a `--speeds-kmh` list: positive speeds in km/h, comma separated.

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use hps_frf::{sweep_many, FrequencyGrid, FrequencyResponse};
 use hps_linear::{linearise, modes, OutputSet};
 use hps_report::{Axis, BodeCurve, BodeFigure, Panel, PanelFigure, Series, Table};
@@ -86,6 +86,18 @@ pub fn compute(
         .collect())
 }
 
+/// The name of the transfer function from road input `j` to tyre force `i`
+/// (1-based) of an `n`-axle vehicle: `G23` while every index has one digit,
+/// `G2_11` from ten axles on, so that no two names coincide (`G111` could
+/// be G1,11 or G11,1).
+pub fn gij(i: usize, j: usize, n: usize) -> String {
+    if n <= 9 {
+        format!("G{i}{j}")
+    } else {
+        format!("G{i}_{j}")
+    }
+}
+
 fn axle_names(r: &FrequencyResponse) -> Vec<String> {
     r.inputs()
         .iter()
@@ -102,12 +114,18 @@ pub fn panel_figure(
     caption: &str,
 ) -> PanelFigure {
     let names = axle_names(&frfs[0].response);
+    let n = names.len();
     let panels = pairs
         .iter()
         .map(|&(i, j)| Panel {
-            title: format!("G{i}{j}: F_t,{} per z_r,{}", names[i - 1], names[j - 1]),
+            title: format!(
+                "{}: F_t,{} per z_r,{}",
+                gij(i, j, n),
+                names[i - 1],
+                names[j - 1]
+            ),
             x: Axis::log("Frequency [Hz]"),
-            y: Axis::log(format!("|G{i}{j}| [N/m]")),
+            y: Axis::log(format!("|{}| [N/m]", gij(i, j, n))),
             series: frfs
                 .iter()
                 .map(|f| {
@@ -129,7 +147,8 @@ pub fn panel_figure(
 }
 
 pub fn bode_figure(frfs: &[DesignFrf], i: usize, j: usize, caption: &str) -> BodeFigure {
-    let mut fig = BodeFigure::new(caption, format!("|G{i}{j}| [N/m]"));
+    let n = frfs[0].response.inputs().len();
+    let mut fig = BodeFigure::new(caption, format!("|{}| [N/m]", gij(i, j, n)));
     fig.curves = frfs
         .iter()
         .map(|f| BodeCurve {
@@ -148,12 +167,14 @@ pub fn csv_table(f: &DesignFrf) -> Result<Table> {
     let r = &f.response;
     let (p, m) = (r.outputs().len(), r.inputs().len());
     let mut headers = vec!["freq_hz".to_string()];
+    let n = p.max(m);
     for i in 1..=p {
         for j in 1..=m {
+            let g = gij(i, j, n);
             for part in ["re_n_per_m", "im_n_per_m", "mag_n_per_m"] {
-                headers.push(format!("G{i}{j}_{part}"));
+                headers.push(format!("{g}_{part}"));
             }
-            headers.push(format!("G{i}{j}_phase_deg"));
+            headers.push(format!("{g}_phase_deg"));
         }
     }
     let mut t = Table::new(headers)?;
@@ -184,9 +205,6 @@ pub fn file_stem(label: &str) -> String {
 pub fn run(a: Args) -> Result<()> {
     let vehicle = io::read_vehicle(&a.vehicle)?;
     let designs = parse_designs(&a.designs)?;
-    if designs.is_empty() {
-        bail!("--designs is empty: expected `unconnected` and/or diameters in mm");
-    }
     if !(a.from_hz.is_finite() && a.to_hz.is_finite() && a.from_hz > 0.0 && a.to_hz > a.from_hz) {
         bail!(
             "--from-hz {} --to-hz {}: expected 0 < from < to, in Hz",
@@ -207,13 +225,13 @@ pub fn run(a: Args) -> Result<()> {
         a.points,
     )?;
     let n = frfs[0].response.inputs().len();
-    let mut files: Vec<(String, String)> = Vec::new();
+    let mut files = io::OutputSet::files();
     let all: Vec<(usize, usize)> = (1..=n).flat_map(|i| (1..=n).map(move |j| (i, j))).collect();
     let caption = format!("{}: tyre force per road displacement", vehicle.name);
-    files.push((
-        "frf_matrix.svg".into(),
+    files.add(
+        a.out.join("frf_matrix.svg"),
         hps_report::panel_svg(&panel_figure(&frfs, &all, n, n, &caption))?,
-    ));
+    )?;
     if n >= 3 {
         let fig3 = panel_figure(
             &frfs,
@@ -222,26 +240,31 @@ pub fn run(a: Args) -> Result<()> {
             2,
             "Fig. 3 of the paper: tandem tyre-force FRFs",
         );
-        files.push(("fig3.svg".into(), hps_report::panel_svg(&fig3)?));
+        files.add(a.out.join("fig3.svg"), hps_report::panel_svg(&fig3)?)?;
     }
     for &(i, j) in &all {
         if i <= j {
-            let c = format!("G{i}{j}: tyre force per road displacement");
-            files.push((
-                format!("bode_G{i}{j}.svg"),
+            let g = gij(i, j, n);
+            let c = format!("{g}: tyre force per road displacement");
+            files.add(
+                a.out.join(format!("bode_{g}.svg")),
                 hps_report::bode_svg(&bode_figure(&frfs, i, j, &c))?,
-            ));
+            )?;
         }
     }
     for f in &frfs {
-        files.push((
-            format!("frf_{}.csv", file_stem(&f.label)),
+        files.add(
+            a.out.join(format!("frf_{}.csv", file_stem(&f.label))),
             hps_report::csv(&csv_table(f)?),
-        ));
+        )?;
     }
-    for (name, data) in &files {
-        io::write_atomic(&a.out.join(name), data.as_bytes())?;
-    }
+    let n_files = files.len();
+    files.commit().with_context(|| {
+        format!(
+            "--out {}: the frequency responses were not written",
+            a.out.display()
+        )
+    })?;
     outln!(
         "{caption}, {} frequencies from {} to {} Hz (log grid refined near lightly damped poles)",
         frfs[0].response.omega().len(),
@@ -258,6 +281,6 @@ pub fn run(a: Args) -> Result<()> {
         );
     }
     outln!("note: the linear model drops tyre lift-off (max(0, .)) and uses the valve linearisation above");
-    outln!("wrote {} files to {}", files.len(), a.out.display());
+    outln!("wrote {n_files} files to {}", a.out.display());
     Ok(())
 }

@@ -12,6 +12,8 @@ mod report_cmd;
 mod simulate_cmd;
 mod tables_cmd;
 
+use std::io::Write;
+
 use clap::{Parser, Subcommand};
 
 /// Analysis and design of interconnected hydro-pneumatic truck suspensions.
@@ -41,8 +43,43 @@ enum Command {
     Simulate(simulate_cmd::Which),
 }
 
+/// Makes sure file descriptors 0, 1 and 2 are open: if hps was started with
+/// one of them closed (`2>&-`), the first file it opened would get that
+/// number and the error messages would go into an output file.
+#[cfg(unix)]
+fn occupy_standard_fds() {
+    use std::os::fd::AsRawFd;
+    for _ in 0..3 {
+        match std::fs::OpenOptions::new().write(true).open("/dev/null") {
+            // A free standard descriptor was taken: keep it for the whole run.
+            Ok(f) if f.as_raw_fd() <= 2 => std::mem::forget(f),
+            _ => break,
+        }
+    }
+}
+
 fn main() {
-    let cli = Cli::parse();
+    #[cfg(unix)]
+    occupy_standard_fds();
+    io::install_signal_cleanup();
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        io::try_rollback_all();
+        default_hook(info);
+    }));
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let text = e.render().to_string();
+            if e.use_stderr() {
+                let _ = write!(std::io::stderr().lock(), "{text}");
+            } else {
+                // --help and --version go to stdout, which may be full.
+                out::print(&text);
+            }
+            std::process::exit(e.exit_code());
+        }
+    };
     let result = match cli.command {
         Command::Linearise(a) => linearise_cmd::run(a),
         Command::Simulate(w) => simulate_cmd::run(w),
@@ -53,10 +90,11 @@ fn main() {
         Command::Table3(a) => tables_cmd::run3(a),
     };
     if let Err(err) = result {
-        eprintln!("error: {err}");
+        // Never eprintln! here: stderr may be closed, and that must not panic.
+        let mut text = format!("error: {err}\n");
         for cause in err.chain().skip(1) {
-            eprintln!("  caused by: {cause}");
+            text += &format!("  caused by: {cause}\n");
         }
-        std::process::exit(1);
+        io::exit(1, Some(text.trim_end()));
     }
 }

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use hps_report::{Axis, Cell, Highlight, Mark, Series, Table, XyFigure, XySeries};
 use hps_study::{
     optimise_weighted, pareto, semi_active_schedule, DynamicMeasure, Schedule, SizingFront,
@@ -251,21 +251,27 @@ pub fn run(a: Args) -> Result<()> {
         .schedule
         .then(|| semi_active_schedule(&vehicle, &s))
         .transpose()?;
+    let mut files = io::OutputSet::files();
     if let Some(f) = &front {
-        io::write_atomic(
-            &a.out.join("pareto.svg"),
-            hps_report::xy_svg(&front_figure(f))?.as_bytes(),
+        files.add(
+            a.out.join("pareto.svg"),
+            hps_report::xy_svg(&front_figure(f))?,
         )?;
-        io::write_atomic(
-            &a.out.join("pareto.csv"),
-            hps_report::csv(&front_table(f)?).as_bytes(),
-        )?;
+        files.add(a.out.join("pareto.csv"), hps_report::csv(&front_table(f)?))?;
     }
     if let Some(sc) = &schedule {
-        io::write_atomic(
-            &a.out.join("schedule.csv"),
-            hps_report::csv(&schedule_table(sc)?).as_bytes(),
+        files.add(
+            a.out.join("schedule.csv"),
+            hps_report::csv(&schedule_table(sc)?),
         )?;
+    }
+    if files.len() > 0 {
+        files.commit().with_context(|| {
+            format!(
+                "--out {}: the sizing files were not written",
+                a.out.display()
+            )
+        })?;
     }
     if a.json {
         let o = Output {

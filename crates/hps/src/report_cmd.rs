@@ -59,10 +59,16 @@ struct StudyJson<'a> {
     sim_settings: SimSettingsJson,
     stochastic_settings: StochasticJson,
     table2: &'a hps_study::Table2,
-    table3: &'a hps_study::Table3,
-    table3_inertance_spectral: &'a hps_study::Table3,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    table3: Option<&'a hps_study::Table3>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    table3_inertance_spectral: Option<&'a hps_study::Table3>,
     statics: Vec<StaticsJson>,
-    optimiser: OptimiserJson<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    optimiser: Option<OptimiserJson<'a>>,
+    /// Sections left out for this vehicle, and why.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    omitted: Vec<String>,
 }
 
 #[derive(Serialize)]
@@ -221,11 +227,35 @@ fn equilibrium_table(m: &Model) -> Result<Table> {
     Ok(t)
 }
 
-/// Computes the whole study in memory.
+/// Computes the whole study in memory. The paper's designs need a conductor
+/// to resize: a vehicle without one is studied as it is (unconnected), and
+/// the sections about conductors (inertance, sizing) are left out with a
+/// note; without an axle group there is no Table 3 (DLSC).
 pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)> {
     let base = io::read_vehicle(vehicle_path)?;
     let model0 = Model::new(&base)?;
-    let designs = Design::paper();
+    let connected = !base.conductors.is_empty();
+    let grouped = !base.groups.is_empty();
+    let designs: Vec<Design> = if connected {
+        Design::paper().to_vec()
+    } else {
+        vec![Design::Unconnected]
+    };
+    let mut omitted: Vec<String> = Vec::new();
+    if !connected {
+        omitted.push(
+            "The vehicle has no conductors: it is studied as it is (unconnected); the paper's designs d = 10, 20, 30 mm, \
+             the conductor inertance (g) and the conductor sizing (h) need a conductor and are left out."
+                .into(),
+        );
+    }
+    if !grouped {
+        omitted.push(
+            "The vehicle has no axle group (`groups` is empty): Table 3 and the spectral vs time-domain comparison \
+             (DLSC is a group measure) and the kerb statics are left out."
+                .into(),
+        );
+    }
     let mut files = Files::default();
     let mut sections = Vec::new();
     let mut valves = BTreeMap::new();
@@ -255,6 +285,12 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
             Block::Table { table: params, caption: "Parameters with their sources".into(), csv: params_csv, sig_digits: 6 },
         ],
     });
+
+    if let Some(model_section) = sections.last_mut() {
+        model_section
+            .blocks
+            .extend(omitted.iter().map(|o| Block::Note(o.clone())));
+    }
 
     // (b) Equilibrium and modes.
     let eq = equilibrium_table(&model0)?;
@@ -296,9 +332,11 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
         title: "(b) Equilibrium and modes, connected vs unconnected".into(),
         blocks: vec![
             Block::Paragraph(format!(
-                "Design point: sprung mass {:.0} kg, pitch inertia {:.0} kg m^2, CG {:.3} m behind the front axle. \
-                 Connected units have equal static pressure (checked).",
-                model0.body_mass, model0.pitch_inertia, model0.x_g
+                "Design point: sprung mass {:.0} kg, pitch inertia {:.0} kg m^2, CG {:.3} m behind the front axle.{}",
+                model0.body_mass,
+                model0.pitch_inertia,
+                model0.x_g,
+                if connected { " Connected units have equal static pressure (checked)." } else { "" }
             )),
             Block::Table { table: eq, caption: "Static equilibrium per unit".into(), csv: eq_csv, sig_digits: 5 },
             Block::Table { table: modal, caption: "Modes under the stochastic valve linearisation".into(), csv: modal_csv, sig_digits: 4 },
@@ -323,45 +361,78 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
             hps_report::csv(&frf_cmd::csv_table(f)?),
         );
     }
-    let fig3 = files.add(
-        "frf/fig3.svg",
-        hps_report::panel_svg(&frf_cmd::panel_figure(
-            &frfs,
-            &[(2, 2), (2, 3), (3, 2), (3, 3)],
-            2,
-            2,
-            "Fig. 3 reproduced: tandem tyre-force FRFs",
-        ))?,
-    );
-    let all: Vec<(usize, usize)> = (1..=3).flat_map(|i| (1..=3).map(move |j| (i, j))).collect();
+    let n_axles = base.axles.len();
+    let mut frf_blocks = Vec::new();
+    if n_axles >= 3 {
+        let fig3 = files.add(
+            "frf/fig3.svg",
+            hps_report::panel_svg(&frf_cmd::panel_figure(
+                &frfs,
+                &[(2, 2), (2, 3), (3, 2), (3, 3)],
+                2,
+                2,
+                "Fig. 3 reproduced: tandem tyre-force FRFs",
+            ))?,
+        );
+        frf_blocks.push(Block::Figure {
+            src: fig3,
+            caption: if connected {
+                "G22, G23, G32, G33 for the unconnected truck and d = 10, 20, 30 mm (compare the paper's Fig. 3)".into()
+            } else {
+                "G22, G23, G32, G33 (the panels of the paper's Fig. 3)".into()
+            },
+        });
+    }
+    if connected {
+        frf_blocks.push(Block::List(vec![
+            "Below body bounce the connected G22 and G33 fall towards zero (the equaliser makes the truck statically determinate); the unconnected ones stay near 2e5 and 1e5 N/m.".into(),
+            "Between bounce and wheel hop the connected FRFs are lower on about 2-5 Hz; near 7 Hz the curves cross, so the paper's 2-7 Hz is only roughly reproduced.".into(),
+            "Around wheel hop the unconnected FRFs are lower; the anti-phase tandem hop loses its damping as d grows.".into(),
+            "On the lower flank of bounce (0.75-1.6 Hz) the connected FRFs are higher, which the paper's figure does not resolve.".into(),
+        ]));
+    }
+    let all: Vec<(usize, usize)> = (1..=n_axles)
+        .flat_map(|i| (1..=n_axles).map(move |j| (i, j)))
+        .collect();
     let matrix = files.add(
         "frf/frf_matrix.svg",
         hps_report::panel_svg(&frf_cmd::panel_figure(
             &frfs,
             &all,
-            3,
-            3,
+            n_axles,
+            n_axles,
             "All G_ij, tyre force per road displacement",
         ))?,
     );
-    let bode22 = files.add(
-        "frf/bode_G22.svg",
-        hps_report::bode_svg(&frf_cmd::bode_figure(&frfs, 2, 2, "G22 with phase"))?,
+    frf_blocks.push(Block::Figure {
+        src: matrix,
+        caption: format!("The full {n_axles}x{n_axles} transfer matrix"),
+    });
+    let k = n_axles.min(2);
+    let g = frf_cmd::gij(k, k, n_axles);
+    let bode = files.add(
+        &format!("frf/bode_{g}.svg"),
+        hps_report::bode_svg(&frf_cmd::bode_figure(
+            &frfs,
+            k,
+            k,
+            &format!("{g} with phase"),
+        ))?,
     );
+    frf_blocks.push(Block::Figure {
+        src: bode,
+        caption: format!(
+            "Bode plot of {g} (phase unwrapped from its principal value at the lowest frequency)"
+        ),
+    });
     sections.push(Section {
         id: "frf".into(),
-        title: "(c) Frequency responses: Fig. 3 reproduced".into(),
-        blocks: vec![
-            Block::Figure { src: fig3, caption: "G22, G23, G32, G33 for the unconnected truck and d = 10, 20, 30 mm (compare the paper's Fig. 3)".into() },
-            Block::List(vec![
-                "Below body bounce the connected G22 and G33 fall towards zero (the equaliser makes the truck statically determinate); the unconnected ones stay near 2e5 and 1e5 N/m.".into(),
-                "Between bounce and wheel hop the connected FRFs are lower on about 2-5 Hz; near 7 Hz the curves cross, so the paper's 2-7 Hz is only roughly reproduced.".into(),
-                "Around wheel hop the unconnected FRFs are lower; the anti-phase tandem hop loses its damping as d grows.".into(),
-                "On the lower flank of bounce (0.75-1.6 Hz) the connected FRFs are higher, which the paper's figure does not resolve.".into(),
-            ]),
-            Block::Figure { src: matrix, caption: "The full 3x3 transfer matrix".into() },
-            Block::Figure { src: bode22, caption: "Bode plot of G22 (phase unwrapped from its principal value at the lowest frequency)".into() },
-        ],
+        title: if n_axles >= 3 {
+            "(c) Frequency responses: Fig. 3 reproduced".into()
+        } else {
+            "(c) Frequency responses".into()
+        },
+        blocks: frf_blocks,
     });
 
     // (d) Figs. 4–7: bump histories.
@@ -379,6 +450,15 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
             4.0,
         )?;
         let run = simulate(&m, &inputs, t_end, &settings, &mut |_| {})?;
+        if let Some(time_s) = run.status.stopped_at() {
+            return Err(hps_study::StudyError::RunFailed {
+                design: d.label(),
+                run: "bump run of section (d)".into(),
+                time_s,
+                status: run.status.to_string(),
+            }
+            .into());
+        }
         let stem = frf_cmd::file_stem(&d.label());
         let fig = tyre_force_figure(
             &m,
@@ -412,216 +492,274 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
     let t2 = table2(&base, &designs, &BumpSettings::default())?;
     let t2_table = table2_table(&t2)?;
     let t2_csv = files.csv("tables/table2.csv", &t2_table);
-    let t3_settings = Table3Settings {
-        time_domain: !spectral_only,
-        ..Table3Settings::default()
+    let t3 = if grouped {
+        let t3_settings = Table3Settings {
+            time_domain: !spectral_only,
+            ..Table3Settings::default()
+        };
+        Some(table3(&base, &designs, &t3_settings)?)
+    } else {
+        None
     };
-    let t3 = table3(&base, &designs, &t3_settings)?;
-    let t3_table = table3_table(&t3)?;
-    let t3_csv = files.csv("tables/table3.csv", &t3_table);
-    let (rms_s, rms_t) = table3_rms(&t3);
-    sections.push(Section {
-        id: "tables".into(),
-        title: "(e) Tables 2 and 3 beside the paper".into(),
-        blocks: vec![
-            Block::Table { table: t2_table, caption: "Table 2: peak tyre forces over the bump, kN".into(), csv: t2_csv, sig_digits: 4 },
-            Block::Paragraph(format!(
+    let mut table_blocks = vec![Block::Table {
+        table: t2_table,
+        caption: "Table 2: peak tyre forces over the bump, kN".into(),
+        csv: t2_csv,
+        sig_digits: 4,
+    }];
+    table_blocks.push(if connected {
+        Block::Paragraph(format!(
                 "RMS difference from the paper's Table 2: {:.2} kN. The findings hold: unconnected, the intermediate axle peaks far above the rear; \
                  with d = 20 or 30 mm both peak almost equally; the front is unaffected by d. At d = 10 mm the paper's rear axle peaks above the \
                  intermediate one, ours below, and our front peak is about 2 kN above the paper's.",
                 table2_rms(&t2).unwrap_or(f64::NAN)
-            )),
-            Block::Table { table: t3_table, caption: "Table 3: tandem DLSC, % (spectral under the stochastic linearisation; time domain: nonlinear model on a seeded road)".into(), csv: t3_csv, sig_digits: 4 },
-            Block::Paragraph(format!(
+            ))
+    } else {
+        Block::Paragraph(format!(
+            "RMS difference from the paper's Table 2 (where it has a value for this design): {:.2} kN.",
+            table2_rms(&t2).unwrap_or(f64::NAN)
+        ))
+    });
+    if let Some(t3) = &t3 {
+        let t3_table = table3_table(t3)?;
+        let t3_csv = files.csv("tables/table3.csv", &t3_table);
+        let (rms_s, rms_t) = table3_rms(t3);
+        table_blocks.push(Block::Table { table: t3_table, caption: "Table 3: tandem DLSC, % (spectral under the stochastic linearisation; time domain: nonlinear model on a seeded road)".into(), csv: t3_csv, sig_digits: 4 });
+        if connected {
+            table_blocks.push(Block::Paragraph(format!(
                 "RMS difference from the paper's Table 3: spectral {:.2}{} percentage points. The trends hold (DLSC rises with speed, and with d at high \
                  speed, 30 mm worst), but at d = 20-30 mm from 70 km/h our DLSC is 2-3 times the paper's, and d = 10 mm is slightly worse than \
                  unconnected where the paper has it slightly better. The paper's road class and band are unknown.",
                 rms_s.unwrap_or(f64::NAN),
                 rms_t.map(|t| format!(", time domain {t:.2}")).unwrap_or_default()
-            )),
-            Block::Note("The laminar conductor law is exceeded (Re > 2300) at d = 10 mm on the bump and at d = 20-30 mm on the road from 70 km/h; at wheel-hop frequency the Womersley number is 4-12, so the quasi-steady law is itself an approximation.".into()),
-        ],
+            )));
+        }
+    }
+    if connected {
+        table_blocks.push(Block::Note("The laminar conductor law is exceeded (Re > 2300) at d = 10 mm on the bump and at d = 20-30 mm on the road from 70 km/h; at wheel-hop frequency the Womersley number is 4-12, so the quasi-steady law is itself an approximation.".into()));
+    }
+    sections.push(Section {
+        id: "tables".into(),
+        title: if grouped {
+            "(e) Tables 2 and 3 beside the paper".into()
+        } else {
+            "(e) Table 2 beside the paper".into()
+        },
+        blocks: table_blocks,
     });
 
     // (f) Spectral vs time domain.
-    let mut cmp = Table::new([
-        "design",
-        "speed_kmh",
-        "spectral_dlsc_percent",
-        "time_domain_dlsc_percent",
-        "relative_difference",
-    ])?;
-    for c in &t3.cells {
-        if let Some(td) = c.time_domain_dlsc_percent {
-            cmp.push_row(vec![
-                Cell::Text(c.design.clone()),
-                Cell::Num(c.speed_kmh),
-                Cell::Num(c.spectral_dlsc_percent),
-                Cell::Num(td),
-                Cell::Num(c.spectral_dlsc_percent / td - 1.0),
-            ])?;
+    if let Some(t3) = &t3 {
+        let mut cmp = Table::new([
+            "design",
+            "speed_kmh",
+            "spectral_dlsc_percent",
+            "time_domain_dlsc_percent",
+            "relative_difference",
+        ])?;
+        for c in &t3.cells {
+            if let Some(td) = c.time_domain_dlsc_percent {
+                cmp.push_row(vec![
+                    Cell::Text(c.design.clone()),
+                    Cell::Num(c.speed_kmh),
+                    Cell::Num(c.spectral_dlsc_percent),
+                    Cell::Num(td),
+                    Cell::Num(c.spectral_dlsc_percent / td - 1.0),
+                ])?;
+            }
         }
+        let cmp_csv = files.csv("tables/spectral_vs_time.csv", &cmp);
+        sections.push(Section {
+            id: "spectral".into(),
+            title: "(f) Spectral vs time-domain DLSC".into(),
+            blocks: vec![
+                Block::Paragraph("The spectral DLSC (first-order expansion of DLS, exact wheelbase delays, adaptive quadrature over the road band) takes milliseconds; the nonlinear time-domain DLSC takes a 46-56 s simulation per cell. They agree within a few per cent; the Gaussian-equivalent valve linearisation is least exact where the valves carry most of the flow (unconnected, d = 10 mm).".into()),
+                Block::Table { table: cmp, caption: "Spectral against nonlinear time-domain DLSC".into(), csv: cmp_csv, sig_digits: 4 },
+            ],
+        });
     }
-    let cmp_csv = files.csv("tables/spectral_vs_time.csv", &cmp);
-    sections.push(Section {
-        id: "spectral".into(),
-        title: "(f) Spectral vs time-domain DLSC".into(),
-        blocks: vec![
-            Block::Paragraph("The spectral DLSC (first-order expansion of DLS, exact wheelbase delays, adaptive quadrature over the road band) takes milliseconds; the nonlinear time-domain DLSC takes a 46-56 s simulation per cell. They agree within a few per cent; the Gaussian-equivalent valve linearisation is least exact where the valves carry most of the flow (unconnected, d = 10 mm).".into()),
-            Block::Table { table: cmp, caption: "Spectral against nonlinear time-domain DLSC".into(), csv: cmp_csv, sig_digits: 4 },
-        ],
-    });
 
     // (g) Conductor inertance.
-    let with_i = base.with_inertance(true);
-    let frf_i = frf_cmd::compute(
-        &with_i,
-        &[
-            Design::ConductorDiameter(0.03),
-            Design::ConductorDiameter(0.02),
-        ],
-        "stochastic",
-        false,
-        0.1,
-        30.0,
-        400,
-    )?;
-    let mut pair: Vec<DesignFrf> = Vec::new();
-    for (a, b) in frfs
-        .iter()
-        .filter(|f| f.label == "d = 30 mm" || f.label == "d = 20 mm")
-        .zip(frf_i)
-    {
-        pair.push(DesignFrf {
-            label: format!("{} (no inertance)", a.label),
-            valve: a.valve.clone(),
-            response: a.response.clone(),
+    let t3i = if connected {
+        let with_i = base.with_inertance(true);
+        let frf_i = frf_cmd::compute(
+            &with_i,
+            &[
+                Design::ConductorDiameter(0.03),
+                Design::ConductorDiameter(0.02),
+            ],
+            "stochastic",
+            false,
+            0.1,
+            30.0,
+            400,
+        )?;
+        let mut pair: Vec<DesignFrf> = Vec::new();
+        for (a, b) in frfs
+            .iter()
+            .filter(|f| f.label == "d = 30 mm" || f.label == "d = 20 mm")
+            .zip(frf_i)
+        {
+            pair.push(DesignFrf {
+                label: format!("{} (no inertance)", a.label),
+                valve: a.valve.clone(),
+                response: a.response.clone(),
+            });
+            pair.push(DesignFrf {
+                label: format!("{} with inertance", b.label),
+                valve: b.valve,
+                response: b.response,
+            });
+        }
+        let inert_fig = files.add(
+            "frf/inertance_G22_G23.svg",
+            hps_report::panel_svg(&frf_cmd::panel_figure(
+                &pair,
+                &[(2, 2), (2, 3)],
+                1,
+                2,
+                "Conductor inertance, which the paper neglects",
+            ))?,
+        );
+        let t3i = if grouped {
+            Some(table3(
+                &with_i,
+                &designs[..3],
+                &Table3Settings {
+                    time_domain: false,
+                    ..Table3Settings::default()
+                },
+            )?)
+        } else {
+            None
+        };
+        let cd = &model0.conductors[0];
+        let g_c = cd.conductance;
+        let i_c = model0.rho * cd.length / (std::f64::consts::PI * cd.diameter * cd.diameter / 4.0);
+        let mut inert_blocks = vec![
+                Block::Paragraph(format!(
+                    "Line inertance I_c = rho L / (pi d^2 / 4) adds one state per conductor. At 10 Hz its impedance 2 pi f I_c exceeds the resistance \
+                     1/G_c for every diameter of the study (d = {:.0} mm: {:.2e} vs {:.2e} Pa s/m^3), so it changes the wheel-hop behaviour the paper's \
+                     conclusions rest on.",
+                    cd.diameter * 1e3,
+                    2.0 * std::f64::consts::PI * 10.0 * i_c,
+                    1.0 / g_c
+                )),
+                Block::Figure { src: inert_fig, caption: "G22 and G23 at d = 20 and 30 mm, with and without inertance".into() },
+            ];
+        if let Some(t3i) = &t3i {
+            let t3i_table = table3_table(t3i)?;
+            let t3i_csv = files.csv("tables/table3_inertance_spectral.csv", &t3i_table);
+            inert_blocks.push(Block::Table {
+                table: t3i_table,
+                caption: "Table 3 with inertance (spectral), %".into(),
+                csv: t3i_csv,
+                sig_digits: 4,
+            });
+        }
+        sections.push(Section {
+            id: "inertance".into(),
+            title: "(g) The effect of conductor inertance".into(),
+            blocks: inert_blocks,
         });
-        pair.push(DesignFrf {
-            label: format!("{} with inertance", b.label),
-            valve: b.valve,
-            response: b.response,
-        });
-    }
-    let inert_fig = files.add(
-        "frf/inertance_G22_G23.svg",
-        hps_report::panel_svg(&frf_cmd::panel_figure(
-            &pair,
-            &[(2, 2), (2, 3)],
-            1,
-            2,
-            "Conductor inertance, which the paper neglects",
-        ))?,
-    );
-    let t3i = table3(
-        &with_i,
-        &designs[..3],
-        &Table3Settings {
-            time_domain: false,
-            ..Table3Settings::default()
-        },
-    )?;
-    let t3i_table = table3_table(&t3i)?;
-    let t3i_csv = files.csv("tables/table3_inertance_spectral.csv", &t3i_table);
-    let cd = &model0.conductors[0];
-    let g_c = cd.conductance;
-    let i_c = model0.rho * cd.length / (std::f64::consts::PI * cd.diameter * cd.diameter / 4.0);
-    sections.push(Section {
-        id: "inertance".into(),
-        title: "(g) The effect of conductor inertance".into(),
-        blocks: vec![
-            Block::Paragraph(format!(
-                "Line inertance I_c = rho L / (pi d^2 / 4) adds one state per conductor. At 10 Hz its impedance 2 pi f I_c exceeds the resistance \
-                 1/G_c for every diameter of the study (d = {:.0} mm: {:.2e} vs {:.2e} Pa s/m^3), so it changes the wheel-hop behaviour the paper's \
-                 conclusions rest on.",
-                cd.diameter * 1e3,
-                2.0 * std::f64::consts::PI * 10.0 * i_c,
-                1.0 / g_c
-            )),
-            Block::Figure { src: inert_fig, caption: "G22 and G23 at d = 20 and 30 mm, with and without inertance".into() },
-            Block::Table { table: t3i_table, caption: "Table 3 with inertance (spectral), %".into(), csv: t3i_csv, sig_digits: 4 },
-        ],
-    });
+        t3i
+    } else {
+        None
+    };
 
     // (h) The optimiser.
-    let sizing = hps_study::SizingSettings::default();
-    let weighted = hps_study::optimise_weighted(&base, &sizing, 0.5)?;
-    let front = hps_study::pareto(&base, &sizing, 21)?;
-    let schedule = hps_study::semi_active_schedule(&base, &sizing)?;
-    let front_svg = files.add(
-        "optimise/pareto.svg",
-        hps_report::xy_svg(&crate::optimise_cmd::front_figure(&front))?,
-    );
-    let front_t = crate::optimise_cmd::front_table(&front)?;
-    let front_csv = files.csv("tables/pareto.csv", &front_t);
-    let sched_t = crate::optimise_cmd::schedule_table(&schedule)?;
-    let sched_csv = files.csv("tables/schedule.csv", &sched_t);
-    let mut paper_t = Table::new([
-        "design",
-        "static_imbalance_percent",
-        "dynamic_dlsc_percent",
-        "bump_constraints_met",
-    ])?;
-    for m in &front.paper_designs {
-        paper_t.push_row(vec![
-            Cell::Text(m.label.clone()),
-            Cell::Num(m.static_measure * 100.0),
-            Cell::Num(m.dynamic_percent),
-            Cell::Text(if m.max_violation <= 1e-6 {
-                "yes".into()
-            } else {
-                "no (Re > 2300)".into()
-            }),
+    let sized = if connected && grouped {
+        let sizing = hps_study::SizingSettings::default();
+        let weighted = hps_study::optimise_weighted(&base, &sizing, 0.5)?;
+        let front = hps_study::pareto(&base, &sizing, 21)?;
+        let schedule = hps_study::semi_active_schedule(&base, &sizing)?;
+        let front_svg = files.add(
+            "optimise/pareto.svg",
+            hps_report::xy_svg(&crate::optimise_cmd::front_figure(&front))?,
+        );
+        let front_t = crate::optimise_cmd::front_table(&front)?;
+        let front_csv = files.csv("tables/pareto.csv", &front_t);
+        let sched_t = crate::optimise_cmd::schedule_table(&schedule)?;
+        let sched_csv = files.csv("tables/schedule.csv", &sched_t);
+        let mut paper_t = Table::new([
+            "design",
+            "static_imbalance_percent",
+            "dynamic_dlsc_percent",
+            "bump_constraints_met",
         ])?;
-    }
-    let paper_csv = files.csv("tables/paper_designs_measures.csv", &paper_t);
-    let chosen_mm = weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3;
-    sections.push(Section {
-        id: "optimiser".into(),
-        title: "(h) Sizing the conductor: optimiser, Pareto front, semi-active schedule".into(),
-        blocks: vec![
-            Block::Paragraph(format!(
-                "Static measure: the tandem's peak-force imbalance over the 5 km/h bump (the kerb LSC is exactly 1 for every connected \
-                 diameter, so it cannot trade off). Dynamic measure: the mean spectral tandem DLSC at 60-90 km/h on the class-A road, \
-                 stochastic valve linearisation at each speed. Constraint: conductor Re <= 2300 on the bump (the laminar law's range). \
-                 Solver: sequential convex programming on clarabel (finite-difference gradients, damped BFGS, second-order-cone trust region). \
-                 For equal weights the chosen diameter is {chosen_mm:.2} mm (static {:.2} %, DLSC {:.2} %, status {:?}).",
-                weighted.measures.static_measure * 100.0,
-                weighted.measures.dynamic_percent,
-                weighted.status
-            )),
-            Block::Figure { src: front_svg, caption: "Pareto front of static against dynamic load sharing, with the paper's designs on the same axes".into() },
-            Block::Table { table: front_t, caption: "The front".into(), csv: front_csv, sig_digits: 4 },
-            Block::Table { table: paper_t, caption: "The paper's designs on the same measures".into(), csv: paper_csv, sig_digits: 4 },
-            Block::Note("With these parameters the DLSC rises with d at every speed, and the unconnected truck shares dynamically best of all; the bump's Reynolds number peaks near 11 mm, so Re <= 2300 leaves two feasible intervals and the compromise sits on the Reynolds boundary near 19 mm. The paper's 10 mm design breaks the laminar limit on the bump.".into()),
-            Block::Table { table: sched_t, caption: format!(
-                "Semi-active schedule (the paper's closing suggestion): diameter per speed, valve fully open on the bump; best fixed diameter {:.2} mm. Mean DLSC {:.2} % against {:.2} %.",
-                schedule.best_fixed_diameter_m * 1e3, schedule.mean_dlsc_percent, schedule.best_fixed_mean_dlsc_percent
-            ), csv: sched_csv, sig_digits: 4 },
-        ],
-    });
+        for m in &front.paper_designs {
+            paper_t.push_row(vec![
+                Cell::Text(m.label.clone()),
+                Cell::Num(m.static_measure * 100.0),
+                Cell::Num(m.dynamic_percent),
+                Cell::Text(if m.max_violation <= 1e-6 {
+                    "yes".into()
+                } else {
+                    "no (Re > 2300)".into()
+                }),
+            ])?;
+        }
+        let paper_csv = files.csv("tables/paper_designs_measures.csv", &paper_t);
+        let chosen_mm = weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3;
+        sections.push(Section {
+            id: "optimiser".into(),
+            title: "(h) Sizing the conductor: optimiser, Pareto front, semi-active schedule".into(),
+            blocks: vec![
+                Block::Paragraph(format!(
+                    "Static measure: the tandem's peak-force imbalance over the 5 km/h bump (the kerb LSC is exactly 1 for every connected \
+                     diameter, so it cannot trade off). Dynamic measure: the mean spectral tandem DLSC at 60-90 km/h on the class-A road, \
+                     stochastic valve linearisation at each speed. Constraint: conductor Re <= 2300 on the bump (the laminar law's range). \
+                     Solver: sequential convex programming on clarabel (finite-difference gradients, damped BFGS, second-order-cone trust region). \
+                     For equal weights the chosen diameter is {chosen_mm:.2} mm (static {:.2} %, DLSC {:.2} %, status {:?}).",
+                    weighted.measures.static_measure * 100.0,
+                    weighted.measures.dynamic_percent,
+                    weighted.status
+                )),
+                Block::Figure { src: front_svg, caption: "Pareto front of static against dynamic load sharing, with the paper's designs on the same axes".into() },
+                Block::Table { table: front_t, caption: "The front".into(), csv: front_csv, sig_digits: 4 },
+                Block::Table { table: paper_t, caption: "The paper's designs on the same measures".into(), csv: paper_csv, sig_digits: 4 },
+                Block::Note("With these parameters the DLSC rises with d at every speed, and the unconnected truck shares dynamically best of all; the bump's Reynolds number peaks near 11 mm, so Re <= 2300 leaves two feasible intervals and the compromise sits on the Reynolds boundary near 19 mm. The paper's 10 mm design breaks the laminar limit on the bump.".into()),
+                Block::Table { table: sched_t, caption: format!(
+                    "Semi-active schedule (the paper's closing suggestion): diameter per speed, valve fully open on the bump; best fixed diameter {:.2} mm. Mean DLSC {:.2} % against {:.2} %.",
+                    schedule.best_fixed_diameter_m * 1e3, schedule.mean_dlsc_percent, schedule.best_fixed_mean_dlsc_percent
+                ), csv: sched_csv, sig_digits: 4 },
+            ],
+        });
+        Some((weighted, front, schedule, chosen_mm))
+    } else {
+        None
+    };
 
     // (i) Verdict.
-    sections.push(Section {
-        id: "verdict".into(),
-        title: "(i) Verdict".into(),
-        blocks: vec![Block::List(vec![
-            "A conductor between the tandem units equalises static load exactly (kerb LSC = 1) and evens out slow, bump-type loads: at d = 20-30 mm both tandem axles peak at about 56 kN instead of 76 and 63 kN unconnected.".into(),
-            "The same conductor lets the tandem's anti-phase wheel hop push oil through it instead of through the damper valves: that mode's damping falls from about 0.3 at 10 mm to 0.01 at 30 mm, and the dynamic load sharing at speed gets worse as d grows. With these parameters no fixed conductor beats the unconnected truck dynamically.".into(),
-            format!(
-                "For a fixed conductor the designer's choice is about {chosen_mm:.0} mm: the smallest diameter above the Reynolds gap (Re <= 2300 on the bump holds below about 8 mm and above about 19 mm), with the bump peaks equal within {:.1} %. The paper's 10 mm shares the bump loads poorly ({:.0} % imbalance) and breaks the laminar limit.",
-                weighted.measures.static_measure * 100.0,
-                front.paper_designs.iter().find(|m| m.label == "d = 10 mm").map_or(f64::NAN, |m| m.static_measure * 100.0)
-            ),
-            format!(
-                "The paper's closing suggestion pays: a valve that opens fully on the bump and closes to {:.0} mm at 60-90 km/h lowers the mean DLSC from {:.2} % (best fixed diameter) to {:.2} %, with the static sharing of the open valve.",
-                schedule.rows.first().map_or(f64::NAN, |r| r.diameter_m * 1e3),
-                schedule.best_fixed_mean_dlsc_percent,
-                schedule.mean_dlsc_percent
-            ),
-            "Before trusting large-diameter results at speed, heed the laminar-flow warnings, and include the line inertance: it is not negligible at wheel-hop frequency.".into(),
-        ])],
-    });
+    if let Some((weighted, front, schedule, chosen_mm)) = &sized {
+        let chosen_mm = *chosen_mm;
+        sections.push(Section {
+            id: "verdict".into(),
+            title: "(i) Verdict".into(),
+            blocks: vec![Block::List(vec![
+                "A conductor between the tandem units equalises static load exactly (kerb LSC = 1) and evens out slow, bump-type loads: at d = 20-30 mm both tandem axles peak at about 56 kN instead of 76 and 63 kN unconnected.".into(),
+                "The same conductor lets the tandem's anti-phase wheel hop push oil through it instead of through the damper valves: that mode's damping falls from about 0.3 at 10 mm to 0.01 at 30 mm, and the dynamic load sharing at speed gets worse as d grows. With these parameters no fixed conductor beats the unconnected truck dynamically.".into(),
+                format!(
+                    "For a fixed conductor the designer's choice is about {chosen_mm:.0} mm: the smallest diameter above the Reynolds gap (Re <= 2300 on the bump holds below about 8 mm and above about 19 mm), with the bump peaks equal within {:.1} %. The paper's 10 mm shares the bump loads poorly ({:.0} % imbalance) and breaks the laminar limit.",
+                    weighted.measures.static_measure * 100.0,
+                    front.paper_designs.iter().find(|m| m.label == "d = 10 mm").map_or(f64::NAN, |m| m.static_measure * 100.0)
+                ),
+                format!(
+                    "The paper's closing suggestion pays: a valve that opens fully on the bump and closes to {:.0} mm at 60-90 km/h lowers the mean DLSC from {:.2} % (best fixed diameter) to {:.2} %, with the static sharing of the open valve.",
+                    schedule.rows.first().map_or(f64::NAN, |r| r.diameter_m * 1e3),
+                    schedule.best_fixed_mean_dlsc_percent,
+                    schedule.mean_dlsc_percent
+                ),
+                "Before trusting large-diameter results at speed, heed the laminar-flow warnings, and include the line inertance: it is not negligible at wheel-hop frequency.".into(),
+            ])],
+        });
+    } else {
+        sections.push(Section {
+            id: "verdict".into(),
+            title: "(i) Verdict".into(),
+            blocks: omitted.iter().map(|o| Block::Note(o.clone())).collect(),
+        });
+    }
 
     let page = Page {
         title: format!("hps study: {}", base.name),
@@ -655,14 +793,17 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
             max_iterations: st.max_iterations,
         },
         table2: &t2,
-        table3: &t3,
-        table3_inertance_spectral: &t3i,
+        table3: t3.as_ref(),
+        table3_inertance_spectral: t3i.as_ref(),
         statics,
-        optimiser: OptimiserJson {
-            weighted: &weighted,
-            front: &front,
-            schedule: &schedule,
-        },
+        optimiser: sized
+            .as_ref()
+            .map(|(weighted, front, schedule, _)| OptimiserJson {
+                weighted,
+                front,
+                schedule,
+            }),
+        omitted: omitted.clone(),
     };
     files.add("study.json", serde_json::to_string_pretty(&study)? + "\n");
     Ok((files, html))
@@ -670,12 +811,18 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
 
 pub fn run(a: Args) -> Result<()> {
     let t0 = std::time::Instant::now();
+    // Refuse a target of the wrong kind before the long computation.
+    io::check_folder_target(&a.out).with_context(|| format!("--out {}", a.out.display()))?;
     let (files, _) = build(&a.vehicle, a.spectral_only)?;
-    io::write_folder_atomic(&a.out, &files.0)
+    let mut set = io::OutputSet::folder(&a.out);
+    for (name, data) in files.0 {
+        set.add(name, data)?;
+    }
+    let n = set.len();
+    set.commit()
         .with_context(|| format!("cannot write the report to {}", a.out.display()))?;
     outln!(
-        "wrote {} files to {} in {:.1} s; open {}",
-        files.0.len(),
+        "wrote {n} files to {} in {:.1} s; open {}",
         a.out.display(),
         t0.elapsed().as_secs_f64(),
         a.out.join("index.html").display()

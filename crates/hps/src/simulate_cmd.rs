@@ -181,6 +181,7 @@ pub fn run(which: Which) -> Result<()> {
             finish(
                 &model,
                 &result,
+                t_end,
                 &s,
                 &a.common.out,
                 "bump",
@@ -210,6 +211,7 @@ pub fn run(which: Which) -> Result<()> {
                 return finish(
                     &model,
                     &result,
+                    t_end,
                     &s,
                     &a.common.out,
                     "road",
@@ -247,6 +249,7 @@ pub fn run(which: Which) -> Result<()> {
             finish(
                 &model,
                 &result,
+                t_end,
                 &s,
                 &a.common.out,
                 "road",
@@ -395,9 +398,13 @@ pub fn summary_text(model: &Model, r: &SimResult, s: &SimSettings) -> Result<Str
     Ok(out)
 }
 
+/// Writes the CSV and SVG of a finished run as one set and prints the
+/// summary. A run that stopped early writes its history only as
+/// `STEM.partial.csv` (never under the complete names) and is an error.
 fn finish(
     model: &Model,
     r: &SimResult,
+    t_end: f64,
     s: &SimSettings,
     out: &std::path::Path,
     stem: &str,
@@ -405,16 +412,41 @@ fn finish(
     markers: Vec<Marker>,
 ) -> Result<()> {
     let csv = hps_report::csv(&histories_table(model, r)?);
-    let svg = hps_report::time_series_svg(&tyre_force_figure(model, r, caption, markers))?;
+    if let Some(t) = r.status.stopped_at() {
+        let partial = out.join(format!("{stem}.partial.csv"));
+        let mut set = io::OutputSet::files();
+        set.add(&partial, csv)?;
+        let kept = match set.commit() {
+            Ok(()) => format!(
+                "the history up to t = {t:.3} s is in {} ({} and {stem}_tyre_forces.svg were not written)",
+                partial.display(),
+                out.join(format!("{stem}.csv")).display()
+            ),
+            Err(e) => format!("the partial history could not be written either: {e:#}"),
+        };
+        // No peak table: its numbers would be those of a partial history.
+        outln!("{caption}");
+        for w in r.warnings(model, s) {
+            outln!("warning: {w}");
+        }
+        bail!(
+            "the simulation failed: it stopped at t = {t:.3} s of {t_end:.3} s ({}); {kept}",
+            r.status
+        );
+    }
     let text = summary_text(model, r, s)?;
-    io::write_atomic(&out.join(format!("{stem}.csv")), csv.as_bytes())?;
-    io::write_atomic(&out.join(format!("{stem}_tyre_forces.svg")), svg.as_bytes())?;
+    let svg = hps_report::time_series_svg(&tyre_force_figure(model, r, caption, markers))?;
+    let (csv_path, svg_path) = (
+        out.join(format!("{stem}.csv")),
+        out.join(format!("{stem}_tyre_forces.svg")),
+    );
+    let mut set = io::OutputSet::files();
+    set.add(&csv_path, csv)?;
+    set.add(&svg_path, svg)?;
+    set.commit()
+        .with_context(|| format!("--out {}: the run's files were not written", out.display()))?;
     outln!("{caption}");
     crate::out::print(&text);
-    outln!(
-        "wrote {} and {}",
-        out.join(format!("{stem}.csv")).display(),
-        out.join(format!("{stem}_tyre_forces.svg")).display()
-    );
+    outln!("wrote {} and {}", csv_path.display(), svg_path.display());
     Ok(())
 }

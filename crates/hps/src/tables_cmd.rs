@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use hps_report::{Cell, Table};
 use hps_study::{table2, table3, BumpSettings, Design, Table2, Table3, Table3Settings};
 
@@ -161,11 +161,17 @@ fn write_extras(
     table: &Table,
     value: &impl serde::Serialize,
 ) -> Result<()> {
+    let mut set = io::OutputSet::files();
     if let Some(p) = csv {
-        io::write_atomic(p, hps_report::csv(table).as_bytes())?;
+        set.add(p, hps_report::csv(table))?;
     }
     if let Some(p) = json {
-        io::write_atomic(p, (serde_json::to_string_pretty(value)? + "\n").as_bytes())?;
+        set.add(p, serde_json::to_string_pretty(value)? + "\n")
+            .context("--csv and --json name the same file")?;
+    }
+    if set.len() > 0 {
+        set.commit()
+            .context("--csv/--json: the table files were not written")?;
     }
     Ok(())
 }
