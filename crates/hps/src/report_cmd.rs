@@ -611,13 +611,24 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
                 response: b.response,
             });
         }
+        // The tandem's G22 and G23 when there are three axles or more; the
+        // diagonal of the last axle otherwise.
+        let inert_pairs: Vec<(usize, usize)> = if n_axles >= 3 {
+            vec![(2, 2), (2, 3)]
+        } else {
+            vec![(n_axles, n_axles)]
+        };
+        let inert_names: Vec<String> = inert_pairs
+            .iter()
+            .map(|&(i, j)| frf_cmd::gij(i, j, n_axles))
+            .collect();
         let inert_fig = files.add(
-            "frf/inertance_G22_G23.svg",
+            &format!("frf/inertance_{}.svg", inert_names.join("_")),
             hps_report::panel_svg(&frf_cmd::panel_figure(
                 &pair,
-                &[(2, 2), (2, 3)],
+                &inert_pairs,
                 1,
-                2,
+                inert_pairs.len(),
                 "Conductor inertance, which the paper neglects",
             ))?,
         );
@@ -645,7 +656,7 @@ pub fn build(vehicle_path: &Path, spectral_only: bool) -> Result<(Files, String)
                     2.0 * std::f64::consts::PI * 10.0 * i_c,
                     1.0 / g_c
                 )),
-                Block::Figure { src: inert_fig, caption: "G22 and G23 at d = 20 and 30 mm, with and without inertance".into() },
+                Block::Figure { src: inert_fig, caption: format!("{} at d = 20 and 30 mm, with and without inertance", inert_names.join(" and ")) },
             ];
         if let Some(t3i) = &t3i {
             let t3i_table = table3_table(t3i)?;

@@ -609,3 +609,30 @@ fn a_report_without_conductors_says_what_it_left_out() {
         .unwrap()
         .contains("no conductors"));
 }
+
+/// A connected two-axle truck (the fixture's tandem alone): the report has
+/// no Fig. 3 and plots the panels that exist, instead of indexing a third axle.
+#[test]
+fn a_report_on_two_axles_plots_the_panels_that_exist() {
+    let d = scratch("two");
+    let v = vehicle(&d, "two.json", |v| {
+        let p0 = v["axles"][1]["position_m"].as_f64().unwrap();
+        let mut axles = v["axles"].as_array().unwrap()[1..].to_vec();
+        for a in &mut axles {
+            a["position_m"] = serde_json::json!(a["position_m"].as_f64().unwrap() - p0);
+        }
+        v["axles"] = serde_json::json!(axles);
+        v["units"] = serde_json::json!(v["units"].as_array().unwrap()[1..].to_vec());
+        v["provenance"] = serde_json::json!({});
+    });
+    let out = d.join("report");
+    let o = hps(&["report", s(&v), "--out", s(&out), "--spectral-only"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"));
+    assert!(!out.join("frf/fig3.svg").exists());
+    assert!(out.join("frf/inertance_G22.svg").is_file());
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    for r in hps_report::referenced_files(&html) {
+        assert!(out.join(&r).is_file(), "{r} is referenced but missing");
+    }
+}
