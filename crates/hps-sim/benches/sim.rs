@@ -50,7 +50,19 @@ fn models() -> Vec<(&'static str, Model)> {
             Model::new(&v.with_conductor_diameter(0.03).unwrap()).unwrap(),
         ),
         ("unconnected", Model::new(&v.unconnected()).unwrap()),
+        // MODEL.md §3.5a's full law: all-regime friction and unsteady
+        // friction (4 weighting states, stepped exactly outside the ODE).
+        ("d10_full_law", full_law(&v, 0.01)),
+        ("d30_full_law", full_law(&v, 0.03)),
     ]
+}
+
+fn full_law(v: &Vehicle, d: f64) -> Model {
+    let v = v.with_conductor_diameter(d).unwrap().with_conductor_law(
+        Some(hps_model::ConductorFriction::AllRegime),
+        Some(hps_model::ConductorDynamics::Unsteady),
+    );
+    Model::new(&v).unwrap()
 }
 
 fn bump(m: &Model) -> (AxleInputs<SpeedBump>, f64) {

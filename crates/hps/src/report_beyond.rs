@@ -7,11 +7,8 @@
 use anyhow::Result;
 use hps_model::{ConductorDynamics, ConductorFriction, Model, Vehicle};
 use hps_report::{Axis, Block, Cell, Highlight, Mark, Section, Series, Table, XyFigure, XySeries};
-use hps_road::{Band, RoadClass, Speed};
-use hps_study::{
-    table2, table3, BumpSettings, Design, RandomRoadProtocol, SizingSettings, Table2, Table3,
-    Table3Settings,
-};
+use hps_road::{AxleInputs, Band, RampIn, RandomRoad, RandomRoadSpec, RoadClass, Speed};
+use hps_study::{table2, table3, BumpSettings, Design, SizingSettings, Table2, Table3, Table3Settings};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -57,7 +54,8 @@ pub fn full_law(base: &Vehicle) -> Vehicle {
 }
 
 /// The validity map of `base`'s own law: nonlinear runs on the class-A road
-/// of MODEL.md §3.9 (seed 2016, 1000 m) for every diameter and speed.
+/// of MODEL.md §3.9 (seed 2016, 1000 m after a 3 s ramp-in and 3 s of
+/// settling) for every diameter and speed; the whole run counts.
 pub fn validity_map(base: &Vehicle) -> Result<Vec<ValidityCell>> {
     let band = Band::new(0.01, 0.5)?;
     let cases: Vec<(f64, f64)> = MAP_DIAMETERS_MM
@@ -69,29 +67,32 @@ pub fn validity_map(base: &Vehicle) -> Result<Vec<ValidityCell>> {
         .map(|&(d_mm, v_kmh)| -> Result<ValidityCell> {
             let v = base.with_conductor_diameter(d_mm * 1e-3)?;
             let m = Model::new(&v)?;
-            let road = hps_study::RoadSpectrum {
-                class: RoadClass::A,
-                band,
-                speed: Speed::from_kmh(v_kmh)?,
-            };
-            let protocol = RandomRoadProtocol::new(&road, 2016);
-            let td = hps_study::time_domain_load_sharing(
-                &m,
-                &protocol,
-                &hps_study::Dynamics::Nonlinear(hps_sim::SimSettings::default()),
-            )?;
-            if !td.finished {
+            let speed = Speed::from_kmh(v_kmh)?;
+            let spec = RandomRoadSpec::new(RoadClass::A, band, 2016);
+            let profile = RampIn::over_duration(RandomRoad::synthesize(&spec)?, 0.0, 3.0, speed)?;
+            let positions: Vec<f64> = m.axles.iter().map(|a| a.x).collect();
+            let last = positions.iter().copied().fold(0.0, f64::max);
+            let t_end = 3.0 + last / speed.mps() + 3.0 + spec.length / speed.mps();
+            let inputs = AxleInputs::new(profile, speed, positions, 0.0)?;
+            let settings = hps_sim::SimSettings::default();
+            let run = hps_sim::simulate(&m, &inputs, t_end, &settings, &mut |_| {})?;
+            if !run.status.is_finished() {
                 anyhow::bail!(
-                    "validity map: the run at d = {d_mm} mm, {v_kmh} km/h did not finish: {}",
-                    td.status
+                    "validity map: the run at d = {d_mm} mm, {v_kmh} km/h failed: {:?}",
+                    run.status
                 );
             }
             let omega_top = 2.0 * std::f64::consts::PI * band.n_max() * v_kmh / 3.6;
             Ok(ValidityCell {
                 diameter_mm: d_mm,
                 speed_kmh: v_kmh,
-                max_reynolds: td.max_reynolds.iter().copied().fold(0.0, f64::max),
-                womersley_flow: td.flow_womersley.iter().copied().fold(0.0, f64::max),
+                max_reynolds: run.summary.max_reynolds.iter().map(|r| r.0).fold(0.0, f64::max),
+                womersley_flow: run
+                    .summary
+                    .flow_frequency_womersley
+                    .iter()
+                    .map(|r| r.1)
+                    .fold(0.0, f64::max),
                 womersley_band_top: m.conductors[0].law.womersley(omega_top),
             })
         })
@@ -222,13 +223,24 @@ pub fn section(
             response: b.response,
         });
     }
+    // The panels of the first axle group (the tandem: G22, G23, G32, G33).
+    let group: Vec<usize> = base
+        .groups
+        .first()
+        .map(|g| g.axles.iter().filter_map(|a| base.axle_index(a)).map(|i| i + 1).collect())
+        .unwrap_or_default();
+    let pairs: Vec<(usize, usize)> = group
+        .iter()
+        .flat_map(|&i| group.iter().map(move |&j| (i, j)))
+        .collect();
+    let n = group.len().max(1);
     let fig = files.add(
         "frf/fig3_full_law.svg",
         hps_report::panel_svg(&frf_cmd::panel_figure(
             &curves,
-            &[(2, 2), (2, 3), (3, 2), (3, 3)],
-            2,
-            2,
+            &pairs,
+            n,
+            n,
             "Fig. 3 under the paper's conductor law and the full law",
         ))?,
     );

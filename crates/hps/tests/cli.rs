@@ -261,3 +261,76 @@ fn simulate_bump_writes_histories_and_is_repeatable() {
     assert_eq!(csv1, csv2, "same inputs must give byte-identical CSV");
     assert_files(&dir, &["bump_tyre_forces.svg"]);
 }
+
+/// The conductor laws (MODEL.md §3.5a) at the input edge: unknown names in
+/// the vehicle file and on the command line, bad minor-loss coefficients and
+/// contradictory dynamics are refused with the field or flag named, exit 1
+/// or 2 (clap's usage error), and nothing is written.
+#[test]
+fn bad_conductor_laws_fail_with_the_field_or_flag_named() {
+    let cond = "\"inertance\": false";
+    assert!(PAPER.contains(cond));
+    expect_failure(
+        &PAPER.replacen(cond, "\"inertance\": false, \"friction\": \"turbulent\"", 1),
+        "friction",
+    );
+    expect_failure(
+        &PAPER.replacen(cond, "\"inertance\": false, \"dynamics\": \"womersley\"", 1),
+        "dynamics",
+    );
+    expect_failure(
+        &PAPER.replacen(cond, "\"inertance\": false, \"minor_loss_coefficient\": -0.5", 1),
+        "conductors[0].minor_loss_coefficient = -0.5",
+    );
+    expect_failure(
+        &PAPER.replacen(cond, "\"inertance\": true, \"dynamics\": \"quasi-steady\"", 1),
+        "conductors[0].dynamics = quasi-steady",
+    );
+    expect_failure(
+        &PAPER.replacen("\"length_m\": 2.5", "\"length_m\": 0.0", 1)
+            .replacen(cond, "\"inertance\": false, \"dynamics\": \"unsteady\"", 1),
+        "conductors[0].length_m = 0",
+    );
+    let out_dir = tmp("law-flags").join("never");
+    let (f, o) = (fixture(), out_dir.to_str().unwrap().to_string());
+    for args in [
+        vec!["frf", &f, "--conductor-friction", "turbulent", "--out", &o],
+        vec!["table2", &f, "--conductor-dynamics", "womersley"],
+        vec!["linearise", &f, "--conductor-dynamics", "unsteady", "--inertance"],
+    ] {
+        let out = hps(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("--conductor-friction")
+                || err.contains("--conductor-dynamics")
+                || err.contains("--inertance"),
+            "{args:?}: {err}"
+        );
+        assert!(!out_dir.exists(), "{args:?} wrote {}", out_dir.display());
+    }
+}
+
+/// `linearise --json` with unsteady friction exports the weighting-function
+/// states, named per conductor and term, and the modal table still labels
+/// the tandem's anti-phase hop (reference: the state layout of MODEL.md
+/// §3.5a, four fitted terms per unsteady conductor).
+#[test]
+fn linearise_json_names_the_unsteady_friction_states() {
+    let out = hps(&[
+        "linearise",
+        &fixture(),
+        "--conductor-dynamics",
+        "unsteady",
+        "--conductor-friction",
+        "all-regime",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let text = v.to_string();
+    for i in 1..=4 {
+        assert!(text.contains(&format!("\"y_MR_{i}\"")), "state y_MR_{i} missing");
+    }
+    assert!(text.contains("\"q_c_MR\""));
+}

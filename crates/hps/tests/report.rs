@@ -73,7 +73,7 @@ fn report_is_complete_repeatable_and_matches_the_committed_one() {
         );
     }
     for section in [
-        "(a)", "(b)", "(c)", "(d)", "(e)", "(f)", "(g)", "(h)", "(i)",
+        "(a)", "(b)", "(c)", "(d)", "(e)", "(f)", "(g)", "(g2)", "(h)", "(i)",
     ] {
         assert!(html.contains(section), "section {section} missing");
     }
@@ -112,6 +112,13 @@ fn report_is_complete_repeatable_and_matches_the_committed_one() {
         ("tables/pareto.csv", 1e-4),
         ("tables/schedule.csv", 1e-4),
         ("tables/paper_designs_measures.csv", 1e-5),
+        // The conductor beyond the paper's law (section g2): nonlinear runs
+        // and the optimiser as above.
+        ("tables/table2_conductor_laws.csv", 1e-5),
+        ("tables/table3_conductor_laws.csv", 1e-5),
+        ("tables/validity_map.csv", 1e-5),
+        ("tables/pareto_full_law.csv", 1e-4),
+        ("tables/schedule_full_law.csv", 1e-4),
     ] {
         assert_tables_agree(&committed.join(t), &a.join(t), rel);
     }
