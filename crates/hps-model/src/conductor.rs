@@ -90,6 +90,8 @@ impl Dynamics {
 /// Churchill's constants: `A = (2.457 · 0.9 · ln(Re/7))^16`, `B = (37530/Re)^16`.
 const CHURCHILL_A: f64 = 2.457 * 0.9;
 const CHURCHILL_B: f64 = 37_530.0;
+/// Below this Reynolds number Churchill's φ equals 1 to double precision.
+const CHURCHILL_LAMINAR_RE: f64 = 600.0;
 
 /// The compiled law of one conductor, SI.
 #[derive(Clone, Debug, PartialEq)]
@@ -205,27 +207,33 @@ impl ConductorLaw {
 
     /// `φ(Re) = f Re / 64 ≥ 1` and `Re φ'(Re)`.
     fn churchill_phi(re: f64) -> (f64, f64) {
-        if re <= 0.0 {
+        // s = (Re/8)^12 (A + B)^(−3/2) ≤ Re^36 / (8^12 · 37530^24) < 1e-20
+        // below Re = 600, where φ = 1 + s/12 is 1 to double precision: the
+        // laminar branch exactly (and without a transcendental function).
+        if re < CHURCHILL_LAMINAR_RE {
             return (1.0, 0.0);
         }
-        // s = (Re/8)^12 (A + B)^(-3/2), in logarithms so that nothing overflows.
-        let u = CHURCHILL_A * (re / 7.0).ln();
+        // In logarithms so that nothing overflows.
+        let ln_re = re.ln();
+        let u = CHURCHILL_A * (ln_re - 7f64.ln());
         let la = if u == 0.0 {
             f64::NEG_INFINITY
         } else {
             16.0 * u.abs().ln()
         };
-        let lb = 16.0 * (CHURCHILL_B / re).ln();
+        let lb = 16.0 * (CHURCHILL_B.ln() - ln_re);
         let (hi, lo) = if la > lb { (la, lb) } else { (lb, la) };
         let lab = hi + (lo - hi).exp().ln_1p();
-        let s = (12.0 * (re / 8.0).ln() - 1.5 * lab).exp();
-        let phi = (1.0 + s).powf(1.0 / 12.0);
-        // Re d(ln(A+B))/dRe = 16 [ (2.457·0.9 / u) A/(A+B) − B/(A+B) ].
+        let s = (12.0 * (ln_re - 8f64.ln()) - 1.5 * lab).exp();
+        let ln1s = s.ln_1p();
+        let phi = (ln1s / 12.0).exp();
+        // Re d(ln(A+B))/dRe = 16 [ (2.457·0.9 / u) A/(A+B) − B/(A+B) ],
+        // with A/(A+B) + B/(A+B) = 1.
         let wa = (la - lab).exp();
-        let wb = (lb - lab).exp();
-        let dlab = 16.0 * (if u == 0.0 { 0.0 } else { CHURCHILL_A / u * wa } - wb);
+        let dlab = 16.0 * (if u == 0.0 { 0.0 } else { CHURCHILL_A / u * wa } - (1.0 - wa));
         let re_ds = s * (12.0 - 1.5 * dlab);
-        let re_dphi = re_ds / (12.0 * (1.0 + s).powf(11.0 / 12.0));
+        // (1 + s)^(11/12) = (1 + s) / φ.
+        let re_dphi = re_ds * phi / (12.0 * (1.0 + s));
         (phi, re_dphi)
     }
 

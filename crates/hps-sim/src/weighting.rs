@@ -41,13 +41,18 @@ pub(crate) struct Weighting {
     y_next: Vec<f64>,
 }
 
-/// `φ1(z) = (1 − e^{−z}) / z` and `φ2(z) = (z − 1 + e^{−z}) / z²`, z ≥ 0.
-fn phi12(z: f64) -> (f64, f64) {
+/// `e^{−z}`, `φ1(z) = (1 − e^{−z}) / z` and `φ2(z) = (z − 1 + e^{−z}) / z²`,
+/// z ≥ 0, from one exponential.
+fn phi12(z: f64) -> (f64, f64, f64) {
+    let em = -(-z).exp_m1();
     if z < 1e-4 {
-        (1.0 - z / 2.0 + z * z / 6.0, 0.5 - z / 6.0 + z * z / 24.0)
+        (
+            1.0 - em,
+            1.0 - z / 2.0 + z * z / 6.0,
+            0.5 - z / 6.0 + z * z / 24.0,
+        )
     } else {
-        let em = -(-z).exp_m1();
-        (em / z, (z - em) / (z * z))
+        (1.0 - em, em / z, (z - em) / (z * z))
     }
 }
 
@@ -94,9 +99,8 @@ impl Weighting {
                     y[i] = self.y0[i];
                     continue;
                 }
-                let z = self.rate[i] * tau;
-                let (p1, p2) = phi12(z);
-                y[i] = (-z).exp() * self.y0[i]
+                let (decay, p1, p2) = phi12(self.rate[i] * tau);
+                y[i] = decay * self.y0[i]
                     + self.weight[i] * (qd0 * tau * p1 + 2.0 * (dq - qd0 * tau) * p2);
             }
         }

@@ -24,7 +24,8 @@ const FIXTURE: &str = include_str!("../../../fixtures/saglam2016.json");
 fn bench(c: &mut Criterion) {
     let base = Vehicle::from_json_str(FIXTURE).unwrap();
     let qs = Model::new(&base).unwrap();
-    let unsteady = Model::new(&base.with_conductor_law(None, Some(ConductorDynamics::Unsteady))).unwrap();
+    let unsteady =
+        Model::new(&base.with_conductor_law(None, Some(ConductorDynamics::Unsteady))).unwrap();
     let valve = ValveLinearisation::harmonic_stroke_velocity(&qs, 0.05);
     let grid = FrequencyGrid::log_hz(0.1, 30.0, 10_000).unwrap();
     let out = OutputSet::tyre_forces_only();
@@ -38,9 +39,15 @@ fn bench(c: &mut Criterion) {
         .unwrap();
     let mut g = c.benchmark_group("frf_10000");
     g.sample_size(20).measurement_time(Duration::from_secs(3));
-    g.bench_function("quasi_steady", |b| b.iter(|| black_box(ev_qs.sweep(&grid).unwrap())));
-    g.bench_function("fitted_states", |b| b.iter(|| black_box(ev_fit.sweep(&grid).unwrap())));
-    g.bench_function("exact_ports", |b| b.iter(|| black_box(ev_exact.sweep(&grid).unwrap())));
+    g.bench_function("quasi_steady", |b| {
+        b.iter(|| black_box(ev_qs.sweep(&grid).unwrap()))
+    });
+    g.bench_function("fitted_states", |b| {
+        b.iter(|| black_box(ev_fit.sweep(&grid).unwrap()))
+    });
+    g.bench_function("exact_ports", |b| {
+        b.iter(|| black_box(ev_exact.sweep(&grid).unwrap()))
+    });
     g.finish();
 }
 

@@ -8,7 +8,9 @@ use anyhow::Result;
 use hps_model::{ConductorDynamics, ConductorFriction, Model, Vehicle};
 use hps_report::{Axis, Block, Cell, Highlight, Mark, Section, Series, Table, XyFigure, XySeries};
 use hps_road::{AxleInputs, Band, RampIn, RandomRoad, RandomRoadSpec, RoadClass, Speed};
-use hps_study::{table2, table3, BumpSettings, Design, SizingSettings, Table2, Table3, Table3Settings};
+use hps_study::{
+    table2, table3, BumpSettings, Design, SizingSettings, Table2, Table3, Table3Settings,
+};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -83,16 +85,16 @@ pub fn validity_map(base: &Vehicle) -> Result<Vec<ValidityCell>> {
                 );
             }
             let omega_top = 2.0 * std::f64::consts::PI * band.n_max() * v_kmh / 3.6;
+            // Largest over the conductors of (value, when) or (frequency, α) pairs.
+            let largest = |pairs: &[(f64, f64)], pick: fn(&(f64, f64)) -> f64| {
+                pairs.iter().map(pick).fold(0.0, f64::max)
+            };
+            let summary = &run.summary;
             Ok(ValidityCell {
                 diameter_mm: d_mm,
                 speed_kmh: v_kmh,
-                max_reynolds: run.summary.max_reynolds.iter().map(|r| r.0).fold(0.0, f64::max),
-                womersley_flow: run
-                    .summary
-                    .flow_frequency_womersley
-                    .iter()
-                    .map(|r| r.1)
-                    .fold(0.0, f64::max),
+                max_reynolds: largest(&summary.max_reynolds, |r| r.0),
+                womersley_flow: largest(&summary.flow_frequency_womersley, |r| r.1),
                 womersley_band_top: m.conductors[0].law.womersley(omega_top),
             })
         })
@@ -104,8 +106,9 @@ fn map_figure(
     caption: &str,
     y: Axis,
     pick: fn(&ValidityCell) -> f64,
+    limit: (&str, f64),
 ) -> Result<XyFigure> {
-    let series = MAP_SPEEDS_KMH
+    let mut series = MAP_SPEEDS_KMH
         .iter()
         .map(|&v| -> Result<XySeries> {
             let row: Vec<&ValidityCell> = cells.iter().filter(|c| c.speed_kmh == v).collect();
@@ -119,6 +122,14 @@ fn map_figure(
             })
         })
         .collect::<Result<Vec<_>>>()?;
+    let (lo, hi) = (
+        MAP_DIAMETERS_MM[0],
+        MAP_DIAMETERS_MM[MAP_DIAMETERS_MM.len() - 1],
+    );
+    series.push(XySeries {
+        series: Series::new(limit.0, vec![lo, hi], vec![limit.1, limit.1]),
+        mark: Mark::Line,
+    });
     Ok(XyFigure {
         caption: caption.into(),
         x: Axis::linear("conductor diameter d [mm]"),
@@ -227,7 +238,13 @@ pub fn section(
     let group: Vec<usize> = base
         .groups
         .first()
-        .map(|g| g.axles.iter().filter_map(|a| base.axle_index(a)).map(|i| i + 1).collect())
+        .map(|g| {
+            g.axles
+                .iter()
+                .filter_map(|a| base.axle_index(a))
+                .map(|i| i + 1)
+                .collect()
+        })
         .unwrap_or_default();
     let pairs: Vec<(usize, usize)> = group
         .iter()
@@ -298,18 +315,20 @@ pub fn section(
         "validity/reynolds.svg",
         hps_report::xy_svg(&map_figure(
             &map,
-            "Highest conductor Reynolds number on the class-A road (paper's law); laminar holds below 2300",
+            "Max conductor Reynolds number, class-A road",
             Axis::log("max Re [-]"),
             |c| c.max_reynolds.max(1.0),
+            ("laminar limit Re = 2300", 2300.0),
         )?)?,
     );
     let alpha_fig = files.add(
         "validity/womersley.svg",
         hps_report::xy_svg(&map_figure(
             &map,
-            "Womersley number at the conductor flow's RMS frequency; quasi-steady holds below about 1",
+            "Womersley number at the flow's RMS frequency",
             Axis::log("alpha [-]"),
             |c| c.womersley_flow.max(1e-3),
+            ("quasi-steady limit alpha = 1", 1.0),
         )?)?,
     );
     let turbulent: Vec<String> = map

@@ -279,15 +279,24 @@ fn bad_conductor_laws_fail_with_the_field_or_flag_named() {
         "dynamics",
     );
     expect_failure(
-        &PAPER.replacen(cond, "\"inertance\": false, \"minor_loss_coefficient\": -0.5", 1),
+        &PAPER.replacen(
+            cond,
+            "\"inertance\": false, \"minor_loss_coefficient\": -0.5",
+            1,
+        ),
         "conductors[0].minor_loss_coefficient = -0.5",
     );
     expect_failure(
-        &PAPER.replacen(cond, "\"inertance\": true, \"dynamics\": \"quasi-steady\"", 1),
+        &PAPER.replacen(
+            cond,
+            "\"inertance\": true, \"dynamics\": \"quasi-steady\"",
+            1,
+        ),
         "conductors[0].dynamics = quasi-steady",
     );
     expect_failure(
-        &PAPER.replacen("\"length_m\": 2.5", "\"length_m\": 0.0", 1)
+        &PAPER
+            .replacen("\"length_m\": 2.5", "\"length_m\": 0.0", 1)
             .replacen(cond, "\"inertance\": false, \"dynamics\": \"unsteady\"", 1),
         "conductors[0].length_m = 0",
     );
@@ -296,7 +305,13 @@ fn bad_conductor_laws_fail_with_the_field_or_flag_named() {
     for args in [
         vec!["frf", &f, "--conductor-friction", "turbulent", "--out", &o],
         vec!["table2", &f, "--conductor-dynamics", "womersley"],
-        vec!["linearise", &f, "--conductor-dynamics", "unsteady", "--inertance"],
+        vec![
+            "linearise",
+            &f,
+            "--conductor-dynamics",
+            "unsteady",
+            "--inertance",
+        ],
     ] {
         let out = hps(&args);
         let err = String::from_utf8_lossy(&out.stderr);
@@ -326,11 +341,18 @@ fn linearise_json_names_the_unsteady_friction_states() {
         "all-regime",
         "--json",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let text = v.to_string();
     for i in 1..=4 {
-        assert!(text.contains(&format!("\"y_MR_{i}\"")), "state y_MR_{i} missing");
+        assert!(
+            text.contains(&format!("\"y_MR_{i}\"")),
+            "state y_MR_{i} missing"
+        );
     }
     assert!(text.contains("\"q_c_MR\""));
 }
