@@ -384,13 +384,16 @@ pub fn section(
                 alpha_range.0, alpha_range.1,
                 if turbulent.is_empty() { "none".to_string() } else { turbulent.join(", ") }
             ), csv: map_csv, sig_digits: 4 },
-            Block::Note(
-                "What changes for a designer: with the paper's law the sizing must stay where that law is valid (Re <= 2300 on the bump), \
-                 which splits the diameter range in two; the full law removes that artificial limit and corrects the line's damping at \
-                 wheel hop, so the recommended diameter and the predicted dynamic load sharing both move. Use the full law for design; \
-                 the paper's law only to reproduce the paper."
-                    .into(),
-            ),
+            Block::Note(format!(
+                "What changes for a designer: with the paper's law the sizing must stay where that law is valid (Re <= 2300 on \
+                 the bump), which splits the diameter range in two (section h); the full law removes that artificial limit and \
+                 corrects the line's damping at wheel hop, so the equal-weight optimum moves to {:.1} mm and the predicted DLSC \
+                 at the highest speed falls by a factor {:.1} at d = 20 mm and {:.1} at d = 30 mm. Use the full law for design; \
+                 the paper's law only to reproduce the paper.",
+                weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3,
+                top_speed_ratio(paper_t3, &t3, "d = 20 mm"),
+                top_speed_ratio(paper_t3, &t3, "d = 30 mm"),
+            )),
         ],
     };
     let json = BeyondJson {
@@ -404,6 +407,19 @@ pub fn section(
         validity_map: map,
     };
     Ok((section, json))
+}
+
+/// Spectral DLSC of `design` at the highest speed, paper's law over full law.
+fn top_speed_ratio(paper: &Table3, full: &Table3, design: &str) -> f64 {
+    let top = paper.cells.iter().map(|c| c.speed_kmh).fold(0.0, f64::max);
+    paper
+        .cells
+        .iter()
+        .zip(&full.cells)
+        .find(|(a, _)| a.design == design && a.speed_kmh == top)
+        .map_or(f64::NAN, |(a, b)| {
+            a.spectral_dlsc_percent / b.spectral_dlsc_percent
+        })
 }
 
 /// A sentence on how the spectral DLSC at the highest speed moves from the

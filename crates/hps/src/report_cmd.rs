@@ -788,6 +788,28 @@ pub fn build(
     };
 
     // (i) Verdict.
+    let law_bullet = match &beyond {
+        Some(b) => {
+            let top = |t: &hps_study::Table3, d: &str| {
+                t.cells
+                    .iter()
+                    .filter(|c| c.design == d)
+                    .max_by(|a, b| a.speed_kmh.total_cmp(&b.speed_kmh))
+                    .map_or(f64::NAN, |c| c.spectral_dlsc_percent)
+            };
+            let paper_t3 = t3.as_ref().expect("grouped vehicles have Table 3");
+            format!(
+                "These numbers use the paper's conductor law, which does not hold where the trade-off is decided (section g2). \
+                 With all-regime and unsteady friction the dynamic penalty of large diameters shrinks (d = 30 mm at the highest speed: \
+                 {:.1} % instead of {:.1} %; the paper: 9.9 %), and the equal-weight optimum becomes {:.1} mm with no Reynolds \
+                 constraint. Design with the full law.",
+                top(&b.table3, "d = 30 mm"),
+                top(paper_t3, "d = 30 mm"),
+                b.weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3
+            )
+        }
+        None => "Before trusting large-diameter results at speed, heed the laminar-flow warnings, and include the line inertance: it is not negligible at wheel-hop frequency.".into(),
+    };
     if let Some((weighted, front, schedule, chosen_mm)) = &sized {
         let chosen_mm = *chosen_mm;
         sections.push(Section {
@@ -807,7 +829,7 @@ pub fn build(
                     schedule.best_fixed_mean_dlsc_percent,
                     schedule.mean_dlsc_percent
                 ),
-                "Before trusting large-diameter results at speed, heed the laminar-flow warnings, and include the line inertance: it is not negligible at wheel-hop frequency.".into(),
+                law_bullet,
             ])],
         });
     } else {
