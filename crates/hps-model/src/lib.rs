@@ -19,7 +19,7 @@ pub use model::{
 };
 pub use statics::{solve_statics, StaticCase, StaticError, StaticSolution};
 pub use valve::ValveLaw;
-pub use vehicle::{Vehicle, VehicleError};
+pub use vehicle::{Limit, Vehicle, VehicleError, LIMITS};
 
 /// Gravitational acceleration, m/s².
 pub const G: f64 = 9.81;

@@ -252,25 +252,135 @@ fn bad(field: impl Into<String>, value: impl std::fmt::Display, expected: &str) 
     }
 }
 
-fn positive(field: String, v: f64, unit: &str) -> Result<(), VehicleError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
+/// A physical plausibility range of one vehicle field: `lo <= value <= hi`
+/// in `unit`. `field` is the JSON path; `[]` stands for the index of the
+/// axle, unit or conductor. The README's "Input limits" lists [`LIMITS`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limit {
+    pub field: &'static str,
+    pub lo: f64,
+    pub hi: f64,
+    pub unit: &'static str,
+}
+
+/// Formats a bound compactly (`1e-5`, `0.5`, `1e5`).
+fn bound(x: f64) -> String {
+    if x != 0.0 && !(1e-3..1e4).contains(&x.abs()) {
+        format!("{x:e}")
     } else {
-        Err(bad(field, v, &format!("a positive finite value in {unit}")))
+        format!("{x}")
     }
 }
 
-fn non_negative(field: String, v: f64, unit: &str) -> Result<(), VehicleError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(bad(
+impl Limit {
+    const fn new(field: &'static str, lo: f64, hi: f64, unit: &'static str) -> Limit {
+        Limit {
             field,
+            lo,
+            hi,
+            unit,
+        }
+    }
+
+    /// The range as text, e.g. `1 to 1e5 kg`.
+    pub fn describe(&self) -> String {
+        format!("{} to {} {}", bound(self.lo), bound(self.hi), self.unit)
+            .trim_end()
+            .to_string()
+    }
+
+    /// Checks `v` of the element `i` (ignored for fields without `[]`).
+    pub fn check(&self, i: usize, v: f64) -> Result<(), VehicleError> {
+        if v.is_finite() && (self.lo..=self.hi).contains(&v) {
+            return Ok(());
+        }
+        Err(bad(
+            self.field.replacen("[]", &format!("[{i}]"), 1),
             v,
-            &format!("a non-negative finite value in {unit}"),
+            &format!("a finite value from {}", self.describe()),
         ))
     }
 }
+
+/// The plausibility limits of the vehicle fields (road vehicles, generous:
+/// the paper's values sit well inside, and values outside make the numerics
+/// fail or the results meaningless).
+pub mod limits {
+    use super::Limit;
+    pub const PITCH_INERTIA: Limit = Limit::new("body.pitch_inertia_kg_m2", 10.0, 1e7, "kg m^2");
+    pub const POSITION: Limit = Limit::new("axles[].position_m", 0.0, 50.0, "m");
+    pub const STATIC_LOAD: Limit = Limit::new("axles[].static_load_kg", 1.0, 1e5, "kg");
+    pub const UNSPRUNG_MASS: Limit = Limit::new("axles[].unsprung_mass_kg", 0.1, 1e4, "kg");
+    pub const TYRE_STIFFNESS: Limit = Limit::new("axles[].tyre.stiffness_n_per_m", 1e4, 1e8, "N/m");
+    pub const TYRE_DAMPING: Limit = Limit::new("axles[].tyre.damping_n_s_per_m", 0.0, 1e6, "N s/m");
+    pub const PISTON_AREA: Limit = Limit::new("units[].piston_area_m2", 1e-5, 1.0, "m^2");
+    pub const GAS_VOLUME: Limit = Limit::new("units[].gas_volume_m3", 1e-6, 1.0, "m^3");
+    pub const POLYTROPIC_INDEX: Limit = Limit::new("units[].polytropic_index", 1.0, 2.0, "");
+    pub const DISCHARGE_COEFFICIENT: Limit =
+        Limit::new("units[].valve.discharge_coefficient", 0.01, 1.0, "");
+    pub const VALVE_AREA: Limit = Limit::new("units[].valve.area_m2", 1e-9, 1e-2, "m^2");
+    pub const LAMINAR_REYNOLDS: Limit = Limit::new("units[].valve.laminar_reynolds", 0.1, 1e4, "");
+    pub const FLOATING_PISTON_MASS: Limit =
+        Limit::new("units[].floating_piston.mass_kg", 0.0, 100.0, "kg");
+    pub const FLOATING_PISTON_FRICTION: Limit =
+        Limit::new("units[].floating_piston.friction.force_n", 0.0, 1e5, "N");
+    pub const FLOATING_PISTON_SMOOTHING: Limit = Limit::new(
+        "units[].floating_piston.friction.smoothing_velocity_m_per_s",
+        1e-5,
+        1.0,
+        "m/s",
+    );
+    pub const SEAL_FRICTION: Limit = Limit::new("units[].seal_friction.force_n", 0.0, 1e5, "N");
+    pub const SEAL_SMOOTHING: Limit = Limit::new(
+        "units[].seal_friction.smoothing_velocity_m_per_s",
+        1e-5,
+        1.0,
+        "m/s",
+    );
+    pub const STROKE_REBOUND: Limit = Limit::new("units[].stroke_limits_m[0]", -2.0, -1e-3, "m");
+    pub const STROKE_COMPRESSION: Limit = Limit::new("units[].stroke_limits_m[1]", 1e-3, 2.0, "m");
+    pub const OIL_DENSITY: Limit = Limit::new("oil.density_kg_per_m3", 300.0, 3000.0, "kg/m^3");
+    pub const OIL_VISCOSITY: Limit = Limit::new("oil.viscosity_pa_s", 1e-4, 10.0, "Pa s");
+    pub const CONDUCTOR_DIAMETER: Limit = Limit::new("conductors[].diameter_m", 1e-4, 0.2, "m");
+    pub const CONDUCTOR_LENGTH: Limit = Limit::new("conductors[].length_m", 0.01, 100.0, "m");
+    pub const MINOR_LOSS: Limit = Limit::new("conductors[].minor_loss_coefficient", 0.0, 100.0, "");
+    pub const ROAD_BAND: Limit =
+        Limit::new("reference_road.band_cycles_per_m", 1e-3, 10.0, "cycles/m");
+    pub const ROAD_SPEED: Limit = Limit::new("reference_road.speed_m_per_s", 0.5, 70.0, "m/s");
+}
+
+/// Every vehicle-field limit, in file order.
+pub const LIMITS: [Limit; 26] = {
+    use limits::*;
+    [
+        PITCH_INERTIA,
+        POSITION,
+        STATIC_LOAD,
+        UNSPRUNG_MASS,
+        TYRE_STIFFNESS,
+        TYRE_DAMPING,
+        PISTON_AREA,
+        GAS_VOLUME,
+        POLYTROPIC_INDEX,
+        DISCHARGE_COEFFICIENT,
+        VALVE_AREA,
+        LAMINAR_REYNOLDS,
+        FLOATING_PISTON_MASS,
+        FLOATING_PISTON_FRICTION,
+        FLOATING_PISTON_SMOOTHING,
+        SEAL_FRICTION,
+        SEAL_SMOOTHING,
+        STROKE_REBOUND,
+        STROKE_COMPRESSION,
+        OIL_DENSITY,
+        OIL_VISCOSITY,
+        CONDUCTOR_DIAMETER,
+        CONDUCTOR_LENGTH,
+        MINOR_LOSS,
+        ROAD_BAND,
+        ROAD_SPEED,
+    ]
+};
 
 impl Vehicle {
     /// Parses and validates a vehicle from JSON text. Unknown fields are rejected.
@@ -348,11 +458,8 @@ impl Vehicle {
 
     /// Checks every value; the first problem found is returned.
     pub fn validate(&self) -> Result<(), VehicleError> {
-        positive(
-            "body.pitch_inertia_kg_m2".into(),
-            self.body.pitch_inertia_kg_m2,
-            "kg m^2",
-        )?;
+        use limits as L;
+        L::PITCH_INERTIA.check(0, self.body.pitch_inertia_kg_m2)?;
         if self.axles.len() < 2 {
             return Err(bad("axles", self.axles.len(), "at least two axles"));
         }
@@ -367,8 +474,9 @@ impl Vehicle {
                 ));
             }
             prev = a.position_m;
-            positive(f("static_load_kg"), a.static_load_kg, "kg")?;
-            positive(f("unsprung_mass_kg"), a.unsprung_mass_kg, "kg")?;
+            L::POSITION.check(i, a.position_m)?;
+            L::STATIC_LOAD.check(i, a.static_load_kg)?;
+            L::UNSPRUNG_MASS.check(i, a.unsprung_mass_kg)?;
             if a.unsprung_mass_kg >= a.static_load_kg {
                 return Err(bad(
                     f("unsprung_mass_kg"),
@@ -376,12 +484,8 @@ impl Vehicle {
                     "less than the axle's static_load_kg",
                 ));
             }
-            positive(f("tyre.stiffness_n_per_m"), a.tyre.stiffness_n_per_m, "N/m")?;
-            non_negative(
-                f("tyre.damping_n_s_per_m"),
-                a.tyre.damping_n_s_per_m,
-                "N s/m",
-            )?;
+            L::TYRE_STIFFNESS.check(i, a.tyre.stiffness_n_per_m)?;
+            L::TYRE_DAMPING.check(i, a.tyre.damping_n_s_per_m)?;
             if self.axles[..i].iter().any(|b| b.name == a.name) {
                 return Err(bad(f("name"), &a.name, "a unique axle name"));
             }
@@ -410,62 +514,31 @@ impl Vehicle {
             if self.units[..i].iter().any(|b| b.name == u.name) {
                 return Err(bad(f("name"), &u.name, "a unique unit name"));
             }
-            positive(f("piston_area_m2"), u.piston_area_m2, "m^2")?;
-            positive(f("gas_volume_m3"), u.gas_volume_m3, "m^3")?;
-            if !(u.polytropic_index.is_finite() && (1.0..=2.0).contains(&u.polytropic_index)) {
-                return Err(bad(
-                    f("polytropic_index"),
-                    u.polytropic_index,
-                    "a polytropic index between 1.0 and 2.0",
-                ));
+            let fp = &u.floating_piston;
+            for (limit, v) in [
+                (L::PISTON_AREA, u.piston_area_m2),
+                (L::GAS_VOLUME, u.gas_volume_m3),
+                (L::POLYTROPIC_INDEX, u.polytropic_index),
+                (L::DISCHARGE_COEFFICIENT, u.valve.discharge_coefficient),
+                (L::VALVE_AREA, u.valve.area_m2),
+                (L::LAMINAR_REYNOLDS, u.valve.laminar_reynolds),
+                (L::FLOATING_PISTON_MASS, fp.mass_kg),
+                (L::FLOATING_PISTON_FRICTION, fp.friction.force_n),
+                (
+                    L::FLOATING_PISTON_SMOOTHING,
+                    fp.friction.smoothing_velocity_m_per_s,
+                ),
+                (L::SEAL_FRICTION, u.seal_friction.force_n),
+                (
+                    L::SEAL_SMOOTHING,
+                    u.seal_friction.smoothing_velocity_m_per_s,
+                ),
+            ] {
+                limit.check(i, v)?;
             }
-            positive(
-                f("valve.discharge_coefficient"),
-                u.valve.discharge_coefficient,
-                "(dimensionless)",
-            )?;
-            if u.valve.discharge_coefficient > 1.0 {
-                return Err(bad(
-                    f("valve.discharge_coefficient"),
-                    u.valve.discharge_coefficient,
-                    "at most 1",
-                ));
-            }
-            positive(f("valve.area_m2"), u.valve.area_m2, "m^2")?;
-            positive(
-                f("valve.laminar_reynolds"),
-                u.valve.laminar_reynolds,
-                "(dimensionless)",
-            )?;
-            non_negative(
-                f("floating_piston.mass_kg"),
-                u.floating_piston.mass_kg,
-                "kg",
-            )?;
-            non_negative(
-                f("floating_piston.friction.force_n"),
-                u.floating_piston.friction.force_n,
-                "N",
-            )?;
-            positive(
-                f("floating_piston.friction.smoothing_velocity_m_per_s"),
-                u.floating_piston.friction.smoothing_velocity_m_per_s,
-                "m/s",
-            )?;
-            non_negative(f("seal_friction.force_n"), u.seal_friction.force_n, "N")?;
-            positive(
-                f("seal_friction.smoothing_velocity_m_per_s"),
-                u.seal_friction.smoothing_velocity_m_per_s,
-                "m/s",
-            )?;
             if let Some([lo, hi]) = u.stroke_limits_m {
-                if !(lo.is_finite() && hi.is_finite() && lo < 0.0 && hi > 0.0) {
-                    return Err(bad(
-                        f("stroke_limits_m"),
-                        format!("[{lo}, {hi}]"),
-                        "[rebound < 0, compression > 0] in m",
-                    ));
-                }
+                L::STROKE_REBOUND.check(i, lo)?;
+                L::STROKE_COMPRESSION.check(i, hi)?;
             }
         }
         if let Some(ai) = unit_of_axle.iter().position(Option::is_none) {
@@ -475,12 +548,8 @@ impl Vehicle {
                 "one HP unit for every axle",
             ));
         }
-        positive(
-            "oil.density_kg_per_m3".into(),
-            self.oil.density_kg_per_m3,
-            "kg/m^3",
-        )?;
-        positive("oil.viscosity_pa_s".into(), self.oil.viscosity_pa_s, "Pa s")?;
+        L::OIL_DENSITY.check(0, self.oil.density_kg_per_m3)?;
+        L::OIL_VISCOSITY.check(0, self.oil.viscosity_pa_s)?;
         for (i, c) in self.conductors.iter().enumerate() {
             let f = |s: &str| format!("conductors[{i}].{s}");
             for (field, name) in [("from", &c.from), ("to", &c.to)] {
@@ -494,13 +563,9 @@ impl Vehicle {
             if self.conductors[..i].iter().any(|b| b.name == c.name) {
                 return Err(bad(f("name"), &c.name, "a unique conductor name"));
             }
-            positive(f("diameter_m"), c.diameter_m, "m")?;
-            positive(f("length_m"), c.length_m, "m")?;
-            non_negative(
-                f("minor_loss_coefficient"),
-                c.minor_loss_coefficient,
-                "(dimensionless, e.g. 1.5 for entrance + exit)",
-            )?;
+            L::CONDUCTOR_DIAMETER.check(i, c.diameter_m)?;
+            L::CONDUCTOR_LENGTH.check(i, c.length_m)?;
+            L::MINOR_LOSS.check(i, c.minor_loss_coefficient)?;
             if c.inertance && c.dynamics == Some(ConductorDynamics::QuasiSteady) {
                 return Err(bad(
                     f("dynamics"),
@@ -536,18 +601,16 @@ impl Vehicle {
             ));
         }
         let [n0, n1] = r.band_cycles_per_m;
-        if !(n0.is_finite() && n1.is_finite() && n0 > 0.0 && n1 > n0) {
+        L::ROAD_BAND.check(0, n0)?;
+        L::ROAD_BAND.check(0, n1)?;
+        if n1 <= n0 {
             return Err(bad(
                 "reference_road.band_cycles_per_m",
                 format!("[{n0}, {n1}]"),
                 "0 < n_min < n_max in cycles/m",
             ));
         }
-        positive(
-            "reference_road.speed_m_per_s".into(),
-            r.speed_m_per_s,
-            "m/s",
-        )?;
+        L::ROAD_SPEED.check(0, r.speed_m_per_s)?;
         Ok(())
     }
 }

@@ -6,10 +6,84 @@ use clap::Args;
 use hps_model::Vehicle;
 pub use hps_study::Design;
 
+/// Plausibility ranges of the command-line flags, `(lo, hi, unit)`, both
+/// ends included; the README's "Input limits" lists them. Together they
+/// bound the memory and time of every verb.
+pub mod lim {
+    pub type Range<T> = (T, T, &'static str);
+    /// `--conductor-diameter-mm`, `--designs`, `--bounds-mm`.
+    pub const DIAMETER_MM: Range<f64> = (0.1, 200.0, "mm");
+    /// `simulate road --speed-kmh`, `--speeds-kmh`.
+    pub const ROAD_SPEED_KMH: Range<f64> = (1.0, 200.0, "km/h");
+    /// `simulate bump --speed-kmh`.
+    pub const BUMP_SPEED_KMH: Range<f64> = (0.5, 60.0, "km/h");
+    pub const BUMP_HEIGHT_M: Range<f64> = (0.001, 0.5, "m");
+    pub const BUMP_LENGTH_M: Range<f64> = (0.05, 20.0, "m");
+    /// `--distance-m` (100 km at most).
+    pub const DISTANCE_M: Range<f64> = (1.0, 1e5, "m");
+    pub const SAMPLE_RATE_HZ: Range<f64> = (10.0, 1e4, "Hz");
+    pub const RTOL: Range<f64> = (1e-12, 1e-2, "(relative)");
+    /// `frf --from-hz`, `--to-hz`.
+    pub const FREQUENCY_HZ: Range<f64> = (1e-3, 1e3, "Hz");
+    pub const POINTS: Range<usize> = (2, 100_000, "points");
+    pub const PARETO: Range<usize> = (2, 201, "points");
+    pub const WEIGHT: Range<f64> = (0.0, 1.0, "(dimensionless)");
+    /// Each end of `--band`, `--band-cycles-per-m`.
+    pub const BAND_CYCLES_PER_M: Range<f64> = (1e-3, 10.0, "cycles/m");
+    /// `--valve harmonic:<m/s>`.
+    pub const HARMONIC_VELOCITY_M_PER_S: Range<f64> = (0.0, 10.0, "m/s");
+    /// `--valve harmonic-flow:<m^3/s>`.
+    pub const HARMONIC_FLOW_M3_PER_S: Range<f64> = (0.0, 0.1, "m^3/s");
+    /// Entries of `--designs` and `--speeds-kmh` lists.
+    pub const MAX_LIST: usize = 20;
+    /// Samples of one time history (duration × rate, [`super::check_samples`]):
+    /// a run holds about `samples × (9 axles + 2 conductors + states + 1) × 8`
+    /// bytes, 0.35 GB for the paper's truck at the cap.
+    pub const MAX_SAMPLES: f64 = 1e6;
+}
+
+/// A clap value parser accepting a number in `lo..=hi`; clap names the flag
+/// and the value, this names the range and unit.
+pub fn ranged<T>(
+    (lo, hi, unit): lim::Range<T>,
+) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static
+where
+    T: std::str::FromStr + PartialOrd + Copy + std::fmt::Display + Send + Sync + 'static,
+{
+    move |s: &str| match s.trim().parse::<T>() {
+        Ok(v) if lo <= v && v <= hi => Ok(v),
+        _ => Err(format!("expected a number from {lo} to {hi} {unit}")),
+    }
+}
+
+/// Checks a number `v` given in flag `what` against `range` (for values
+/// inside lists and pairs, which clap does not parse).
+pub fn in_range(what: &str, v: f64, (lo, hi, unit): lim::Range<f64>) -> Result<f64> {
+    if !(v.is_finite() && lo <= v && v <= hi) {
+        bail!("{what} = {v}: expected a number from {lo} to {hi} {unit}");
+    }
+    Ok(v)
+}
+
+/// Checks the length of one time history: `duration_s × rate_hz` samples at
+/// most [`lim::MAX_SAMPLES`].
+pub fn check_samples(what: &str, duration_s: f64, rate_hz: f64) -> Result<()> {
+    let n = duration_s * rate_hz;
+    if !(n.is_finite() && n <= lim::MAX_SAMPLES) {
+        bail!(
+            "{what}: {duration_s:.0} s at {rate_hz} Hz is {n:.3e} samples; expected at most {:e} \
+             (shorten --distance-m, raise --speed-kmh or lower --sample-rate-hz)",
+            lim::MAX_SAMPLES
+        );
+    }
+    Ok(())
+}
+
 #[derive(Args, Clone, Debug, Default)]
 pub struct DesignArgs {
     /// Set every conductor's inner diameter, mm.
-    #[arg(long, value_name = "MM", conflicts_with = "unconnected")]
+    #[arg(long, value_name = "MM", conflicts_with = "unconnected",
+          value_parser = ranged(lim::DIAMETER_MM))]
     pub conductor_diameter_mm: Option<f64>,
     /// Remove all conductors (the unconnected truck).
     #[arg(long)]
@@ -26,9 +100,7 @@ impl DesignArgs {
             v.clone()
         };
         if let Some(d) = self.conductor_diameter_mm {
-            if !(d.is_finite() && d > 0.0) {
-                bail!("--conductor-diameter-mm = {d}: expected a positive diameter in mm");
-            }
+            in_range("--conductor-diameter-mm", d, lim::DIAMETER_MM)?;
             v = v.with_conductor_diameter(d * 1e-3)?;
         }
         Ok(self.law.apply(&v))
@@ -120,8 +192,12 @@ pub fn parse_designs(s: &str) -> Result<Vec<Design>> {
             Design::Unconnected
         } else {
             match t.parse::<f64>() {
-                Ok(d) if d.is_finite() && d > 0.0 => Design::ConductorDiameter(d * 1e-3),
-                _ => bail!("--designs: `{t}` is neither `unconnected` nor a positive conductor diameter in mm"),
+                Ok(d) => {
+                    Design::ConductorDiameter(in_range("--designs", d, lim::DIAMETER_MM)? * 1e-3)
+                }
+                _ => bail!(
+                    "--designs: `{t}` is neither `unconnected` nor a conductor diameter in mm"
+                ),
             }
         };
         let same = |e: &Design| match (e, &d) {
@@ -139,24 +215,39 @@ pub fn parse_designs(s: &str) -> Result<Vec<Design>> {
         }
         out.push((t.to_string(), d));
     }
+    if out.len() > lim::MAX_LIST {
+        bail!(
+            "--designs: {} designs; expected at most {}",
+            out.len(),
+            lim::MAX_LIST
+        );
+    }
     if out.is_empty() {
         bail!("--designs `{s}` is empty: expected `unconnected` and/or conductor diameters in mm, comma separated");
     }
     Ok(out.into_iter().map(|(_, d)| d).collect())
 }
 
-/// Parses a `--speeds-kmh` list: positive speeds in km/h, comma separated.
+/// Parses a `--speeds-kmh` list: speeds in km/h within
+/// [`lim::ROAD_SPEED_KMH`], comma separated, at most [`lim::MAX_LIST`].
 pub fn parse_speeds_kmh(s: &str) -> Result<Vec<f64>> {
-    s.split(',')
-        .map(|t| {
-            t.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite() && *v > 0.0)
-        })
+    let v = s
+        .split(',')
+        .map(|t| t.trim().parse::<f64>().ok())
         .collect::<Option<Vec<f64>>>()
         .filter(|v| !v.is_empty())
         .ok_or_else(|| {
-            anyhow::anyhow!("--speeds-kmh `{s}`: expected positive speeds in km/h, comma separated")
-        })
+            anyhow::anyhow!("--speeds-kmh `{s}`: expected speeds in km/h, comma separated")
+        })?;
+    if v.len() > lim::MAX_LIST {
+        bail!(
+            "--speeds-kmh: {} speeds; expected at most {}",
+            v.len(),
+            lim::MAX_LIST
+        );
+    }
+    for &x in &v {
+        in_range("--speeds-kmh", x, lim::ROAD_SPEED_KMH)?;
+    }
+    Ok(v)
 }

@@ -11,7 +11,7 @@ use hps_report::{Axis, BodeCurve, BodeFigure, Panel, PanelFigure, Series, Table}
 use hps_study::ExactModel;
 use rayon::prelude::*;
 
-use crate::design::{parse_designs, ConductorLawArgs, Design};
+use crate::design::{lim, parse_designs, ranged, ConductorLawArgs, Design};
 use crate::io;
 use crate::linearise_cmd::parse_valve;
 use crate::out::outln;
@@ -24,13 +24,13 @@ pub struct Args {
     #[arg(long, default_value = "unconnected,10,20,30")]
     pub designs: String,
     /// Lowest frequency, Hz.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, value_parser = ranged(lim::FREQUENCY_HZ))]
     pub from_hz: f64,
     /// Highest frequency, Hz.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 30.0, value_parser = ranged(lim::FREQUENCY_HZ))]
     pub to_hz: f64,
     /// Points of the log grid before refinement near lightly damped poles.
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = 400, value_parser = ranged(lim::POINTS))]
     pub points: usize,
     /// Valve linearisation (see `hps linearise --help`).
     #[arg(long, default_value = "stochastic")]
@@ -220,9 +220,6 @@ pub fn run(a: Args) -> Result<()> {
             a.from_hz,
             a.to_hz
         );
-    }
-    if a.points < 2 {
-        bail!("--points = {}: expected at least 2 grid points", a.points);
     }
     let frfs = compute(
         &vehicle, &designs, &a.valve, a.law, a.from_hz, a.to_hz, a.points,

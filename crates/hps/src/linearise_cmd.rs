@@ -7,7 +7,7 @@ use hps_linear::{linearise, modes, OutputSet, ValveLinearisation};
 use hps_model::{Model, G};
 use serde::Serialize;
 
-use crate::design::DesignArgs;
+use crate::design::{in_range, lim, DesignArgs};
 use crate::io;
 use crate::out::outln;
 
@@ -48,10 +48,10 @@ pub fn parse_valve(s: &str, model: &Model) -> Result<ValveSpec> {
         description: valve.describe(),
         valve,
     };
-    let num = |t: &str, what: &str, unit: &str| -> Result<f64> {
+    let num = |t: &str, what: &str, range: lim::Range<f64>| -> Result<f64> {
         match t.parse::<f64>() {
-            Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
-            _ => bail!("--valve {what}: `{t}` is not a non-negative amplitude in {unit}"),
+            Ok(v) => in_range(&format!("--valve {what}"), v, range),
+            _ => bail!("--valve {what}: `{t}` is not an amplitude in {}", range.2),
         }
     };
     if s == "tangent" {
@@ -79,12 +79,12 @@ pub fn parse_valve(s: &str, model: &Model) -> Result<ValveSpec> {
             description,
         })
     } else if let Some(v) = s.strip_prefix("harmonic:") {
-        let v_hat = num(v, "harmonic", "m/s")?;
+        let v_hat = num(v, "harmonic", lim::HARMONIC_VELOCITY_M_PER_S)?;
         Ok(plain(ValveLinearisation::harmonic_stroke_velocity(
             model, v_hat,
         )))
     } else if let Some(q) = s.strip_prefix("harmonic-flow:") {
-        let q = num(q, "harmonic-flow", "m^3/s")?;
+        let q = num(q, "harmonic-flow", lim::HARMONIC_FLOW_M3_PER_S)?;
         Ok(plain(ValveLinearisation::Harmonic(vec![
             q;
             model.units.len()

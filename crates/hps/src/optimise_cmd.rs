@@ -12,6 +12,7 @@ use hps_study::{
 };
 use serde::Serialize;
 
+use crate::design::{in_range, lim, ranged};
 use crate::io;
 use crate::out::outln;
 use crate::simulate_cmd::{parse_band, parse_class};
@@ -21,10 +22,10 @@ pub struct Args {
     /// Vehicle file (JSON).
     pub vehicle: PathBuf,
     /// Weight on the static measure, 0…1 (the rest on the dynamic one).
-    #[arg(long, conflicts_with = "pareto")]
+    #[arg(long, conflicts_with = "pareto", value_parser = ranged(lim::WEIGHT))]
     pub weight: Option<f64>,
     /// Compute the Pareto front with this many points instead.
-    #[arg(long)]
+    #[arg(long, value_parser = ranged(lim::PARETO))]
     pub pareto: Option<usize>,
     /// Also compute the semi-active schedule (diameter per speed).
     #[arg(long)]
@@ -68,6 +69,9 @@ fn pair(s: &str, what: &str, unit: &str) -> Result<[f64; 2]> {
         || !(v[0].is_finite() && v[1].is_finite() && v[0] > 0.0 && v[0] < v[1])
     {
         bail!("{what} `{s}`: expected lo,hi with 0 < lo < hi, in {unit}");
+    }
+    for &x in &v {
+        in_range(what, x, lim::DIAMETER_MM)?;
     }
     Ok([v[0], v[1]])
 }
@@ -237,17 +241,6 @@ pub fn run(a: Args) -> Result<()> {
         a.worst,
         !a.no_reynolds_limit && laminar,
     )?;
-    if let Some(w) = a.weight {
-        if !(w.is_finite() && (0.0..=1.0).contains(&w)) {
-            bail!("--weight = {w}: expected a weight between 0 and 1 (dimensionless)");
-        }
-    }
-    if a.pareto.is_some_and(|n| n < 2) {
-        bail!(
-            "--pareto = {}: expected at least 2 points",
-            a.pareto.unwrap_or(0)
-        );
-    }
     let weighted = match (a.weight, a.pareto) {
         (Some(w), _) => Some(optimise_weighted(&vehicle, &s, w)?),
         (None, None) => Some(optimise_weighted(&vehicle, &s, 0.5)?),

@@ -14,7 +14,7 @@ use hps_road::{
 };
 use hps_sim::{bump_protocol, simulate, SimResult, SimSettings};
 
-use crate::design::DesignArgs;
+use crate::design::{check_samples, in_range, lim, ranged, DesignArgs};
 use crate::io;
 use crate::out::outln;
 
@@ -36,10 +36,10 @@ pub struct Common {
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
     /// Integrator relative tolerance.
-    #[arg(long, default_value_t = 1e-7)]
+    #[arg(long, default_value_t = 1e-7, value_parser = ranged(lim::RTOL))]
     pub rtol: f64,
     /// Output sampling rate, Hz.
-    #[arg(long, default_value_t = 200.0)]
+    #[arg(long, default_value_t = 200.0, value_parser = ranged(lim::SAMPLE_RATE_HZ))]
     pub sample_rate_hz: f64,
 }
 
@@ -48,13 +48,13 @@ pub struct BumpArgs {
     #[command(flatten)]
     pub common: Common,
     /// Vehicle speed, km/h.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, value_parser = ranged(lim::BUMP_SPEED_KMH))]
     pub speed_kmh: f64,
     /// Bump height H, m.
-    #[arg(long, default_value_t = 0.10)]
+    #[arg(long, default_value_t = 0.10, value_parser = ranged(lim::BUMP_HEIGHT_M))]
     pub height_m: f64,
     /// Bump length L_b, m.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = ranged(lim::BUMP_LENGTH_M))]
     pub length_m: f64,
 }
 
@@ -66,13 +66,13 @@ pub struct RoadArgs {
     #[arg(long, default_value = "A")]
     pub class: String,
     /// Vehicle speed, km/h.
-    #[arg(long)]
+    #[arg(long, value_parser = ranged(lim::ROAD_SPEED_KMH))]
     pub speed_kmh: f64,
     /// Seed of the random phases (same seed, same output).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Analysed length D, m.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = 1000.0, value_parser = ranged(lim::DISTANCE_M))]
     pub distance_m: f64,
     /// Spatial band n_min,n_max, cycles/m.
     #[arg(long, default_value = "0.01,0.5", value_name = "NMIN,NMAX")]
@@ -88,6 +88,9 @@ pub fn parse_band(s: &str) -> Result<Band> {
     let nums: Vec<f64> = parts.iter().filter_map(|p| p.parse::<f64>().ok()).collect();
     if parts.len() != 2 || nums.len() != 2 {
         bail!("--band-cycles-per-m `{s}`: expected two numbers n_min,n_max in cycles/m");
+    }
+    for &n in &nums {
+        in_range("--band-cycles-per-m", n, lim::BAND_CYCLES_PER_M)?;
     }
     Band::new(nums[0], nums[1]).with_context(|| format!("--band-cycles-per-m `{s}`"))
 }
@@ -159,6 +162,7 @@ pub fn run(which: Which) -> Result<()> {
             let (vehicle, model, s, speed) = prepare(&a.common, a.speed_kmh)?;
             let bump = SpeedBump::new(a.height_m, a.length_m).context("--height-m / --length-m")?;
             let (inputs, t_end) = bump_protocol(&model, bump, speed, 0.5, 4.0)?;
+            check_samples("simulate bump", t_end, s.sample_rate_hz)?;
             let result = run_with_progress(&model, &inputs, t_end, &s)?;
             let markers = model
                 .axles
@@ -201,6 +205,7 @@ pub fn run(which: Which) -> Result<()> {
                 let inputs = AxleInputs::new(road, speed, positions.clone(), x0)?;
                 let t_end =
                     (x1 - x0 + positions.last().copied().unwrap_or(0.0)) / speed.mps() + 3.0;
+                check_samples("simulate road (measured profile)", t_end, s.sample_rate_hz)?;
                 let result = run_with_progress(&model, &inputs, t_end, &s)?;
                 let caption = format!(
                     "{}: measured road {} at {:.0} km/h",
@@ -221,12 +226,8 @@ pub fn run(which: Which) -> Result<()> {
             }
             let class = parse_class(&a.class)?;
             let band = parse_band(&a.band_cycles_per_m)?;
-            if !(a.distance_m.is_finite() && a.distance_m > 0.0) {
-                bail!(
-                    "--distance-m = {}: expected a positive length in m",
-                    a.distance_m
-                );
-            }
+            let t_end = 6.0 + a.distance_m / speed.mps() + positions_last(&model) / speed.mps();
+            check_samples("simulate road", t_end, s.sample_rate_hz)?;
             let spec = RandomRoadSpec {
                 class,
                 band,
@@ -235,7 +236,6 @@ pub fn run(which: Which) -> Result<()> {
             };
             let road = RampIn::over_duration(RandomRoad::synthesize(&spec)?, 0.0, 3.0, speed)?;
             let inputs = AxleInputs::new(road, speed, positions, 0.0)?;
-            let t_end = 6.0 + a.distance_m / speed.mps() + positions_last(&model) / speed.mps();
             let result = run_with_progress(&model, &inputs, t_end, &s)?;
             let caption = format!(
                 "{}: ISO 8608 class {} ({}-{} cycles/m, seed {}) at {:.0} km/h",

@@ -3,11 +3,11 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use hps_report::{Cell, Table};
 use hps_study::{table2, table3, BumpSettings, Design, Table2, Table3, Table3Settings};
 
-use crate::design::{parse_designs, ConductorLawArgs};
+use crate::design::{check_samples, in_range, lim, parse_designs, ranged, ConductorLawArgs};
 use crate::io;
 use crate::out::outln;
 use crate::simulate_cmd::{parse_band, parse_class};
@@ -54,7 +54,7 @@ pub struct Table3Args {
     #[arg(long, default_value_t = 2016)]
     pub seed: u64,
     /// Analysed road length D, m.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = 1000.0, value_parser = ranged(lim::DISTANCE_M))]
     pub distance_m: f64,
     /// Spectral only: skip the nonlinear time-domain runs.
     #[arg(long)]
@@ -206,8 +206,11 @@ pub fn table3_settings(
     spectral_only: bool,
 ) -> Result<Table3Settings> {
     let speeds_kmh = crate::design::parse_speeds_kmh(speeds)?;
-    if !(distance_m.is_finite() && distance_m > 0.0) {
-        bail!("--distance-m = {distance_m}: expected a positive length in m");
+    in_range("--distance-m", distance_m, lim::DISTANCE_M)?;
+    if !spectral_only {
+        // The slowest speed gives the longest history (sampled at 200 Hz).
+        let v_min = speeds_kmh.iter().copied().fold(f64::INFINITY, f64::min) / 3.6;
+        check_samples("table3 time domain", distance_m / v_min, 200.0)?;
     }
     Ok(Table3Settings {
         class: parse_class(class)?,

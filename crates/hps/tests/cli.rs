@@ -130,9 +130,12 @@ fn bad_flags_fail_with_the_value_and_unit() {
             "cannot read road profile",
         ),
         (vec!["frf", &f, "--designs", "unconnected,banana"], "banana"),
-        (vec!["optimise", &f, "--weight", "1.5"], "--weight = 1.5"),
+        (
+            vec!["optimise", &f, "--weight", "1.5"],
+            "'1.5' for '--weight",
+        ),
         (vec!["optimise", &f, "--bounds-mm", "40,5"], "--bounds-mm"),
-        (vec!["optimise", &f, "--pareto", "1"], "--pareto = 1"),
+        (vec!["optimise", &f, "--pareto", "1"], "'1' for '--pareto"),
         (
             vec!["table3", &f, "--speeds-kmh", "60,fast"],
             "--speeds-kmh",
