@@ -221,10 +221,21 @@ pub fn section(
         30.0,
         400,
     )?;
+    // The main study's curves are the paper's law unless the user chose
+    // another law for the whole report.
+    let paper_law = base.conductors.iter().all(|c| {
+        c.friction == ConductorFriction::Laminar
+            && c.effective_dynamics() == ConductorDynamics::QuasiSteady
+    });
+    let main_law = if paper_law {
+        "paper's law"
+    } else {
+        "the report's law"
+    };
     let mut curves: Vec<DesignFrf> = Vec::new();
     for (a, b) in paper_frfs.iter().zip(full_frfs) {
         curves.push(DesignFrf {
-            label: format!("{}, paper's law", a.label),
+            label: format!("{}, {main_law}", a.label),
             valve: a.valve.clone(),
             response: a.response.clone(),
         });

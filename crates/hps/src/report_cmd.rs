@@ -33,9 +33,11 @@ pub struct Args {
     /// Skip the nonlinear random-road runs of Table 3 (spectral only).
     #[arg(long)]
     pub spectral_only: bool,
-    /// The conductor law of the main study (default: the vehicle file's; the
-    /// section "the conductor beyond the paper's law" always compares the
-    /// paper's law with all-regime friction and unsteady dynamics).
+    /// The conductor law of the main study (default: the vehicle file's). The
+    /// section "the conductor beyond the paper's law" compares the main
+    /// study's law (the paper's, unless these flags change it; its
+    /// `*_paper_law_*` columns then hold that law) with all-regime friction
+    /// and unsteady dynamics.
     #[command(flatten)]
     pub law: crate::design::ConductorLawArgs,
 }
