@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::frf_cmd::{self, DesignFrf};
-use crate::report_cmd::Files;
+use crate::report_cmd::{sizing_outputs, Files, SizingOutputs};
 
 /// Diameters (mm) and speeds (km/h) of the validity map.
 const MAP_DIAMETERS_MM: [f64; 9] = [5.0, 7.5, 10.0, 12.5, 15.0, 20.0, 25.0, 30.0, 40.0];
@@ -212,15 +212,7 @@ pub fn section(
         Design::ConductorDiameter(0.030),
     ];
     let designs = Design::paper();
-    let full_frfs = frf_cmd::compute(
-        &full,
-        &connected,
-        "stochastic",
-        Default::default(),
-        0.1,
-        30.0,
-        400,
-    )?;
+    let full_frfs = crate::report_cmd::report_frfs(&full, &connected)?;
     // The main study's curves are the paper's law unless the user chose
     // another law for the whole report.
     let paper_law = base.conductors.iter().all(|c| {
@@ -292,17 +284,16 @@ pub fn section(
         max_reynolds: None,
         ..SizingSettings::default()
     };
-    let weighted = hps_study::optimise_weighted(&full, &sizing, 0.5)?;
-    let front = hps_study::pareto(&full, &sizing, 21)?;
-    let schedule = hps_study::semi_active_schedule(&full, &sizing)?;
-    let front_svg = files.add(
-        "optimise/pareto_full_law.svg",
-        hps_report::xy_svg(&crate::optimise_cmd::front_figure(&front))?,
-    );
-    let front_t = crate::optimise_cmd::front_table(&front)?;
-    let front_csv = files.csv("tables/pareto_full_law.csv", &front_t);
-    let sched_t = crate::optimise_cmd::schedule_table(&schedule)?;
-    let sched_csv = files.csv("tables/schedule_full_law.csv", &sched_t);
+    let SizingOutputs {
+        weighted,
+        front,
+        schedule,
+        front_svg,
+        front_t,
+        front_csv,
+        sched_t,
+        sched_csv,
+    } = sizing_outputs(files, &full, &sizing, "_full_law")?;
 
     let map = validity_map(base)?;
     let mut map_t = Table::new([
@@ -422,15 +413,16 @@ pub fn section(
 
 /// Spectral DLSC of `design` at the highest speed, paper's law over full law.
 fn top_speed_ratio(paper: &Table3, full: &Table3, design: &str) -> f64 {
-    let top = paper.cells.iter().map(|c| c.speed_kmh).fold(0.0, f64::max);
-    paper
-        .cells
+    top_speed_dlsc(paper, design) / top_speed_dlsc(full, design)
+}
+
+/// Spectral DLSC of `design` at the highest speed of `t`, % (NaN if absent).
+pub fn top_speed_dlsc(t: &Table3, design: &str) -> f64 {
+    t.cells
         .iter()
-        .zip(&full.cells)
-        .find(|(a, _)| a.design == design && a.speed_kmh == top)
-        .map_or(f64::NAN, |(a, b)| {
-            a.spectral_dlsc_percent / b.spectral_dlsc_percent
-        })
+        .filter(|c| c.design == design)
+        .max_by(|a, b| a.speed_kmh.total_cmp(&b.speed_kmh))
+        .map_or(f64::NAN, |c| c.spectral_dlsc_percent)
 }
 
 /// A sentence on how the spectral DLSC at the highest speed moves from the

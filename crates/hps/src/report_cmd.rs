@@ -236,6 +236,63 @@ fn equilibrium_table(m: &Model) -> Result<Table> {
     Ok(t)
 }
 
+/// The report's frequency responses of `designs` (stochastic valves at the
+/// reference road, 0.1–30 Hz, 400 points before refinement).
+pub(crate) fn report_frfs(vehicle: &Vehicle, designs: &[Design]) -> Result<Vec<DesignFrf>> {
+    frf_cmd::compute(
+        vehicle,
+        designs,
+        "stochastic",
+        Default::default(),
+        0.1,
+        30.0,
+        400,
+    )
+}
+
+/// The conductor sizing of one vehicle as the report shows it: the weighted
+/// optimum, the 21-point Pareto front and the semi-active schedule, with the
+/// front's SVG and the CSVs written under names ending in `suffix`.
+pub(crate) struct SizingOutputs {
+    pub weighted: hps_study::WeightedOptimum,
+    pub front: hps_study::SizingFront,
+    pub schedule: hps_study::Schedule,
+    pub front_svg: String,
+    pub front_t: Table,
+    pub front_csv: Option<String>,
+    pub sched_t: Table,
+    pub sched_csv: Option<String>,
+}
+
+pub(crate) fn sizing_outputs(
+    files: &mut Files,
+    vehicle: &Vehicle,
+    sizing: &hps_study::SizingSettings,
+    suffix: &str,
+) -> Result<SizingOutputs> {
+    let weighted = hps_study::optimise_weighted(vehicle, sizing, 0.5)?;
+    let front = hps_study::pareto(vehicle, sizing, 21)?;
+    let schedule = hps_study::semi_active_schedule(vehicle, sizing)?;
+    let front_svg = files.add(
+        &format!("optimise/pareto{suffix}.svg"),
+        hps_report::xy_svg(&crate::optimise_cmd::front_figure(&front))?,
+    );
+    let front_t = crate::optimise_cmd::front_table(&front)?;
+    let front_csv = files.csv(&format!("tables/pareto{suffix}.csv"), &front_t);
+    let sched_t = crate::optimise_cmd::schedule_table(&schedule)?;
+    let sched_csv = files.csv(&format!("tables/schedule{suffix}.csv"), &sched_t);
+    Ok(SizingOutputs {
+        weighted,
+        front,
+        schedule,
+        front_svg,
+        front_t,
+        front_csv,
+        sched_t,
+        sched_csv,
+    })
+}
+
 /// Computes the whole study in memory. The paper's designs need a conductor
 /// to resize: a vehicle without one is studied as it is (unconnected), and
 /// the sections about conductors (inertance, sizing) are left out with a
@@ -364,15 +421,7 @@ pub fn build(
     });
 
     // (c) Fig. 3 and the FRF matrix.
-    let frfs: Vec<DesignFrf> = frf_cmd::compute(
-        &base,
-        &designs,
-        "stochastic",
-        Default::default(),
-        0.1,
-        30.0,
-        400,
-    )?;
+    let frfs: Vec<DesignFrf> = report_frfs(&base, &designs)?;
     let mut frf_methods = BTreeMap::new();
     for f in &frfs {
         frf_methods.insert(f.label.clone(), f.response.method().name().to_string());
@@ -602,17 +651,12 @@ pub fn build(
     // (g) Conductor inertance.
     let t3i = if connected {
         let with_i = base.with_inertance(true);
-        let frf_i = frf_cmd::compute(
+        let frf_i = report_frfs(
             &with_i,
             &[
                 Design::ConductorDiameter(0.03),
                 Design::ConductorDiameter(0.02),
             ],
-            "stochastic",
-            Default::default(),
-            0.1,
-            30.0,
-            400,
         )?;
         let mut pair: Vec<DesignFrf> = Vec::new();
         for (a, b) in frfs
@@ -728,18 +772,16 @@ pub fn build(
 
     // (h) The optimiser.
     let sized = if connected && grouped {
-        let sizing = hps_study::SizingSettings::default();
-        let weighted = hps_study::optimise_weighted(&base, &sizing, 0.5)?;
-        let front = hps_study::pareto(&base, &sizing, 21)?;
-        let schedule = hps_study::semi_active_schedule(&base, &sizing)?;
-        let front_svg = files.add(
-            "optimise/pareto.svg",
-            hps_report::xy_svg(&crate::optimise_cmd::front_figure(&front))?,
-        );
-        let front_t = crate::optimise_cmd::front_table(&front)?;
-        let front_csv = files.csv("tables/pareto.csv", &front_t);
-        let sched_t = crate::optimise_cmd::schedule_table(&schedule)?;
-        let sched_csv = files.csv("tables/schedule.csv", &sched_t);
+        let SizingOutputs {
+            weighted,
+            front,
+            schedule,
+            front_svg,
+            front_t,
+            front_csv,
+            sched_t,
+            sched_csv,
+        } = sizing_outputs(&mut files, &base, &hps_study::SizingSettings::default(), "")?;
         let mut paper_t = Table::new([
             "design",
             "static_imbalance_percent",
@@ -792,13 +834,7 @@ pub fn build(
     // (i) Verdict.
     let law_bullet = match &beyond {
         Some(b) => {
-            let top = |t: &hps_study::Table3, d: &str| {
-                t.cells
-                    .iter()
-                    .filter(|c| c.design == d)
-                    .max_by(|a, b| a.speed_kmh.total_cmp(&b.speed_kmh))
-                    .map_or(f64::NAN, |c| c.spectral_dlsc_percent)
-            };
+            let top = crate::report_beyond::top_speed_dlsc;
             let paper_t3 = t3.as_ref().expect("grouped vehicles have Table 3");
             format!(
                 "These numbers use the paper's conductor law, which does not hold where the trade-off is decided (section g2). \
