@@ -208,6 +208,8 @@ pub struct Model {
     pub layout: StateLayout,
     /// True when any floating piston has mass (mass-matrix form).
     coupled_inertia: bool,
+    /// The algebraic conductors, by independent network.
+    algebraic_networks: Vec<AlgebraicNetwork>,
 }
 
 /// A failure of the right-hand side at a given state.
@@ -253,6 +255,100 @@ pub struct Internals {
     acc: Vec<f64>,
     /// Newton scratch and warm start for the algebraic conductor flows.
     guess: Vec<f64>,
+    /// Scratch of the Newton solve of a network of algebraic conductors.
+    network: NetworkScratch,
+}
+
+/// A connected set of algebraic conductors (joined through shared units),
+/// solved together; sets that share no unit are independent.
+#[derive(Clone, Debug)]
+struct AlgebraicNetwork {
+    conductors: Vec<usize>,
+    units: Vec<usize>,
+    /// Per conductor, the local indices (into `units`) of `from` and `to`.
+    ends: Vec<(usize, usize)>,
+}
+
+impl AlgebraicNetwork {
+    /// The connected components of the algebraic (no flow state) conductors.
+    fn components(conductors: &[ConductorParams]) -> Vec<AlgebraicNetwork> {
+        let mut out: Vec<AlgebraicNetwork> = Vec::new();
+        for (c, cd) in conductors.iter().enumerate() {
+            if cd.flow_state {
+                continue;
+            }
+            // Merge every component that touches either end.
+            let touching: Vec<usize> = (0..out.len())
+                .filter(|&k| out[k].units.contains(&cd.from) || out[k].units.contains(&cd.to))
+                .collect();
+            let mut net = AlgebraicNetwork {
+                conductors: vec![c],
+                units: vec![cd.from, cd.to],
+                ends: Vec::new(),
+            };
+            for &k in touching.iter().rev() {
+                let other = out.remove(k);
+                net.conductors.extend(other.conductors);
+                net.units.extend(other.units);
+            }
+            net.conductors.sort_unstable();
+            net.units.sort_unstable();
+            net.units.dedup();
+            out.push(net);
+        }
+        for net in &mut out {
+            let local = |u: usize| net.units.iter().position(|&v| v == u).expect("member");
+            net.ends = net
+                .conductors
+                .iter()
+                .map(|&c| (local(conductors[c].from), local(conductors[c].to)))
+                .collect();
+        }
+        out.sort_by_key(|n| n.conductors[0]);
+        out
+    }
+}
+
+/// Buffers of [`Model::solve_algebraic_network`], grown on first use.
+#[derive(Clone, Debug, Default)]
+struct NetworkScratch {
+    q: Vec<f64>,
+    trial: Vec<f64>,
+    qv: Vec<f64>,
+    base: Vec<f64>,
+    pbase: Vec<f64>,
+    grad: Vec<f64>,
+    /// Column-major n × n Newton matrix, factored in place.
+    hess: Vec<f64>,
+    /// faer's scratch for the Cholesky factorisation.
+    stack: Vec<std::mem::MaybeUninit<u8>>,
+}
+
+impl NetworkScratch {
+    fn reserve(&mut self, n: usize, nu: usize) {
+        for (v, len) in [
+            (&mut self.q, n),
+            (&mut self.trial, n),
+            (&mut self.grad, n),
+            (&mut self.qv, nu),
+            (&mut self.base, nu),
+            (&mut self.pbase, nu),
+            (&mut self.hess, n * n),
+        ] {
+            if v.len() < len {
+                v.resize(len, 0.0);
+            }
+        }
+        let bytes = faer::linalg::cholesky::llt::factor::cholesky_in_place_scratch::<f64>(
+            n,
+            faer::Par::Seq,
+            Default::default(),
+        )
+        .unaligned_bytes_required();
+        if self.stack.len() < bytes {
+            self.stack.resize(bytes, std::mem::MaybeUninit::new(0));
+        }
+    }
 }
 
 impl Model {
@@ -381,6 +477,7 @@ impl Model {
             n_terms: crate::womersley::WEIGHTING_TERMS.len(),
         };
         let coupled_inertia = units.iter().any(|u| u.fp_mass > 0.0);
+        let algebraic_networks = AlgebraicNetwork::components(&conductors);
         Ok(Model {
             vehicle: vehicle.clone(),
             axles,
@@ -393,6 +490,7 @@ impl Model {
             mu,
             layout,
             coupled_inertia,
+            algebraic_networks,
         })
     }
 
@@ -452,6 +550,7 @@ impl Model {
             valve_flow_rate: vec![0.0; n],
             acc: vec![0.0; self.layout.n_velocities()],
             guess: vec![0.0; nc],
+            network: NetworkScratch::default(),
         }
     }
 
@@ -664,140 +763,164 @@ impl Model {
     /// `R_c + R_lam,from + R_lam,to`, so Newton with a monotone bracket
     /// (one unknown) or a backtracking line search (several) always converges.
     fn solve_algebraic_flows(&self, ws: &mut Internals) {
-        let nc = self.conductors.len();
-        let n_alg = nc - self.layout.flow_states.len();
-        if n_alg == 0 {
-            return;
-        }
-        // Base valve flow of each unit from stroke and flow-state conductors.
-        let base_flow = |ws: &Internals, u: usize| -> f64 {
-            let mut q = self.units[u].area * ws.stroke_rate[u];
-            for &c in &self.layout.flow_states {
-                q -= self.incidence(u, c) * ws.conductor_flow[c];
+        for comp in &self.algebraic_networks {
+            if let [c] = comp.conductors[..] {
+                self.solve_one_conductor(c, ws);
+            } else {
+                self.solve_algebraic_network(comp, ws);
             }
-            q
-        };
-        if n_alg == 1 {
-            let c = (0..nc)
-                .find(|c| !self.conductors[*c].flow_state)
-                .expect("one algebraic conductor");
-            let cd = &self.conductors[c];
-            let (i, j) = (cd.from, cd.to);
-            let (ai, aj) = (base_flow(ws, i), base_flow(ws, j));
-            let (pi, pj) = (
-                self.static_side_pressure(i, ws.p3_abs[i]),
-                self.static_side_pressure(j, ws.p3_abs[j]),
-            );
-            let (vi, vj) = (&self.units[i].valve, &self.units[j].valve);
-            // g(q) increasing; q leaves unit i (its valve flow falls) and enters j.
-            let law = &cd.law;
-            let g = |q: f64| {
-                law.pressure_drop(q) - (pi + vi.pressure_drop(ai - q))
-                    + (pj + vj.pressure_drop(aj + q))
-            };
-            let dg = |q: f64| law.slope(q) + vi.slope(ai - q) + vj.slope(aj + q);
-            let s_min = law.min_secant() + vi.min_slope() + vj.min_slope();
-            ws.conductor_flow[c] = monotone_root(g, dg, s_min, ws.guess[c]);
-            ws.guess[c] = ws.conductor_flow[c];
-            return;
         }
-        self.solve_algebraic_network(ws);
     }
 
-    /// The general case of several algebraic conductors (possibly sharing
-    /// units): damped Newton on the convex potential, with faer for the
-    /// symmetric positive definite Newton system.
-    fn solve_algebraic_network(&self, ws: &mut Internals) {
-        let alg: Vec<usize> = (0..self.conductors.len())
-            .filter(|&c| !self.conductors[c].flow_state)
-            .collect();
-        let n = alg.len();
-        let units = self.units.len();
-        let pbase: Vec<f64> = (0..units)
-            .map(|u| self.static_side_pressure(u, ws.p3_abs[u]))
-            .collect();
-        let mut base = vec![0.0; units];
-        for u in 0..units {
-            base[u] = self.units[u].area * ws.stroke_rate[u];
-            for &c in &self.layout.flow_states {
-                base[u] -= self.incidence(u, c) * ws.conductor_flow[c];
-            }
+    /// Valve flow of unit `u` before the algebraic conductors: the piston's
+    /// displacement less what the flow-state conductors carry away, m³/s.
+    fn base_valve_flow(&self, ws: &Internals, u: usize) -> f64 {
+        let mut q = self.units[u].area * ws.stroke_rate[u];
+        for &c in &self.layout.flow_states {
+            q -= self.incidence(u, c) * ws.conductor_flow[c];
         }
-        let flows = |q: &[f64]| -> Vec<f64> {
-            (0..units)
-                .map(|u| {
-                    base[u]
-                        - alg
-                            .iter()
-                            .zip(q)
-                            .map(|(&c, qc)| self.incidence(u, c) * qc)
-                            .sum::<f64>()
-                })
-                .collect()
+        q
+    }
+
+    /// One algebraic conductor whose units no other algebraic conductor
+    /// touches: a monotone scalar root.
+    fn solve_one_conductor(&self, c: usize, ws: &mut Internals) {
+        let cd = &self.conductors[c];
+        let (i, j) = (cd.from, cd.to);
+        let (ai, aj) = (self.base_valve_flow(ws, i), self.base_valve_flow(ws, j));
+        let (pi, pj) = (
+            self.static_side_pressure(i, ws.p3_abs[i]),
+            self.static_side_pressure(j, ws.p3_abs[j]),
+        );
+        let (vi, vj) = (&self.units[i].valve, &self.units[j].valve);
+        // g(q) increasing; q leaves unit i (its valve flow falls) and enters j.
+        let law = &cd.law;
+        let g = |q: f64| {
+            law.pressure_drop(q) - (pi + vi.pressure_drop(ai - q)) + (pj + vj.pressure_drop(aj + q))
         };
-        let potential = |q: &[f64]| -> f64 {
-            let qv = flows(q);
-            let mut phi = 0.0;
-            for (k, &c) in alg.iter().enumerate() {
-                phi += self.conductors[c].law.potential(q[k]);
-                phi -= q[k]
-                    * (0..units)
-                        .map(|u| self.incidence(u, c) * pbase[u])
-                        .sum::<f64>();
+        let dg = |q: f64| law.slope(q) + vi.slope(ai - q) + vj.slope(aj + q);
+        let s_min = law.min_secant() + vi.min_slope() + vj.min_slope();
+        ws.conductor_flow[c] = monotone_root(g, dg, s_min, ws.guess[c]);
+        ws.guess[c] = ws.conductor_flow[c];
+    }
+
+    /// Several algebraic conductors sharing units (one connected network):
+    /// damped Newton on the convex potential, the symmetric positive
+    /// definite Newton system factored in place by faer's Cholesky. Uses
+    /// only the workspace's scratch (no allocation per call).
+    fn solve_algebraic_network(&self, comp: &AlgebraicNetwork, ws: &mut Internals) {
+        let (n, nu) = (comp.conductors.len(), comp.units.len());
+        let mut sc = std::mem::take(&mut ws.network);
+        sc.reserve(n, nu);
+        let NetworkScratch {
+            q,
+            trial,
+            qv,
+            base,
+            pbase,
+            grad,
+            hess,
+            stack,
+        } = &mut sc;
+        for (k, &u) in comp.units.iter().enumerate() {
+            pbase[k] = self.static_side_pressure(u, ws.p3_abs[u]);
+            base[k] = self.base_valve_flow(ws, u);
+        }
+        // Local incidence: conductor k leaves unit from[k] and enters to[k].
+        let ends = &comp.ends;
+        let flows = |q: &[f64], qv: &mut [f64]| {
+            qv[..nu].copy_from_slice(&base[..nu]);
+            for (k, &(f, t)) in ends.iter().enumerate() {
+                qv[f] -= q[k];
+                qv[t] += q[k];
             }
-            phi + (0..units)
-                .map(|u| self.units[u].valve.potential(qv[u]))
+        };
+        let potential = |q: &[f64], qv: &mut [f64]| -> f64 {
+            flows(q, qv);
+            let mut phi = 0.0;
+            for (k, &c) in comp.conductors.iter().enumerate() {
+                let (f, t) = ends[k];
+                phi += self.conductors[c].law.potential(q[k]) - q[k] * (pbase[f] - pbase[t]);
+            }
+            phi + comp
+                .units
+                .iter()
+                .enumerate()
+                .map(|(k, &u)| self.units[u].valve.potential(qv[k]))
                 .sum::<f64>()
         };
-        let mut q: Vec<f64> = alg.iter().map(|&c| ws.guess[c]).collect();
+        for (k, &c) in comp.conductors.iter().enumerate() {
+            q[k] = ws.guess[c];
+        }
         for _ in 0..100 {
-            let qv = flows(&q);
-            let mut grad = faer::Mat::<f64>::zeros(n, 1);
-            let mut hess = faer::Mat::<f64>::zeros(n, n);
-            for (a, &ca) in alg.iter().enumerate() {
+            flows(&q[..n], &mut qv[..]);
+            hess[..n * n].iter_mut().for_each(|h| *h = 0.0);
+            for (a, &ca) in comp.conductors.iter().enumerate() {
                 let law = &self.conductors[ca].law;
-                let mut r = law.pressure_drop(q[a]);
-                for u in 0..units {
-                    r -= self.incidence(u, ca)
-                        * (pbase[u] + self.units[u].valve.pressure_drop(qv[u]));
-                }
-                grad[(a, 0)] = r;
-                hess[(a, a)] += law.slope(q[a]);
-                for (b, &cb) in alg.iter().enumerate() {
-                    for u in 0..units {
-                        hess[(a, b)] += self.incidence(u, ca)
-                            * self.incidence(u, cb)
-                            * self.units[u].valve.slope(qv[u]);
+                let (f, t) = ends[a];
+                let side =
+                    |k: usize| pbase[k] + self.units[comp.units[k]].valve.pressure_drop(qv[k]);
+                grad[a] = law.pressure_drop(q[a]) - side(f) + side(t);
+                hess[a + n * a] += law.slope(q[a]);
+                for (b, &(fb, tb)) in ends.iter().enumerate() {
+                    for (k, sign_a) in [(f, 1.0), (t, -1.0)] {
+                        let sign_b = if k == fb {
+                            1.0
+                        } else if k == tb {
+                            -1.0
+                        } else {
+                            continue;
+                        };
+                        hess[a + n * b] +=
+                            sign_a * sign_b * self.units[comp.units[k]].valve.slope(qv[k]);
                     }
                 }
             }
-            use faer::linalg::solvers::Solve;
-            let step = match hess.llt(faer::Side::Lower) {
-                Ok(llt) => llt.solve(&grad),
-                Err(_) => break,
-            };
-            let phi0 = potential(&q);
+            let mut h = faer::MatMut::from_column_major_slice_mut(&mut hess[..n * n], n, n);
+            let mem = faer::dyn_stack::MemStack::new(&mut stack[..]);
+            if faer::linalg::cholesky::llt::factor::cholesky_in_place(
+                h.as_mut(),
+                Default::default(),
+                faer::Par::Seq,
+                mem,
+                Default::default(),
+            )
+            .is_err()
+            {
+                break;
+            }
+            faer::linalg::cholesky::llt::solve::solve_in_place(
+                h.as_ref(),
+                faer::MatMut::from_column_major_slice_mut(&mut grad[..n], n, 1),
+                faer::Par::Seq,
+                mem,
+            );
+            let step = &grad[..n];
+            let phi0 = potential(&q[..n], &mut qv[..]);
             let mut t = 1.0;
             let mut accepted = false;
             for _ in 0..60 {
-                let trial: Vec<f64> = (0..n).map(|k| q[k] - t * step[(k, 0)]).collect();
-                if potential(&trial) <= phi0 {
-                    q = trial;
+                for k in 0..n {
+                    trial[k] = q[k] - t * step[k];
+                }
+                if potential(&trial[..n], &mut qv[..]) <= phi0 {
+                    q[..n].copy_from_slice(&trial[..n]);
                     accepted = true;
                     break;
                 }
                 t *= 0.5;
             }
-            let size: f64 = (0..n).map(|k| (t * step[(k, 0)]).abs()).fold(0.0, f64::max);
-            let scale: f64 = q.iter().map(|v| v.abs()).fold(1e-12, f64::max);
+            let size: f64 = step.iter().map(|s| (t * s).abs()).fold(0.0, f64::max);
+            let scale: f64 = q[..n].iter().map(|v| v.abs()).fold(1e-12, f64::max);
             if !accepted || size <= 1e-13 * scale {
                 break;
             }
         }
-        for (k, &c) in alg.iter().enumerate() {
+        for (k, &c) in comp.conductors.iter().enumerate() {
             ws.conductor_flow[c] = q[k];
             ws.guess[c] = q[k];
         }
+        ws.network = sc;
     }
 
     /// Full internal state at `x` (allocates a workspace; for reports and tests).
