@@ -14,11 +14,14 @@
 //! - [`time_series_svg`]: stacked time histories with vertical markers;
 //! - [`xy_svg`]: scatter/line plot with labelled highlighted points.
 //!
+//! Long histories: [`MinMaxDecimator`] keeps each pixel column's extremes.
+//!
 //! Tables: [`csv`] (deterministic, round-trip number format) and
 //! [`aligned_text`] (right-aligned numbers to chosen significant digits).
 
 mod axis;
 mod bode;
+mod decimate;
 mod draw;
 mod error;
 mod html;
@@ -31,11 +34,12 @@ mod xy;
 
 pub use axis::{Axis, Scale};
 pub use bode::{bode_svg, BodeCurve, BodeFigure};
+pub use decimate::{MinMaxDecimator, TIME_FIGURE_COLUMNS};
 pub use error::{ReportError, Result};
 pub use html::{escape, referenced_files, render_html, Block, Page, Section};
 pub use panel::{panel_svg, Panel, PanelFigure};
 pub use series::{Mark, Series};
 pub use style::{series_color, PALETTE};
-pub use table::{aligned_text, csv, format_csv_number, format_sig, Cell, Table};
+pub use table::{aligned_text, csv, format_csv_number, format_sig, push_csv_number, Cell, Table};
 pub use time::{time_series_svg, Marker, TimeFigure, TimePanel};
 pub use xy::{xy_svg, Highlight, XyFigure, XySeries};

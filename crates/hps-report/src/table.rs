@@ -104,11 +104,20 @@ impl Table {
 /// e.g. `1.5e-7`, `2e20`) otherwise; `NaN`, `inf`, `-inf` for non-finite values.
 /// The same value always gives the same bytes.
 pub fn format_csv_number(v: f64) -> String {
+    let mut s = String::new();
+    push_csv_number(&mut s, v);
+    s
+}
+
+/// Appends `v` as [`format_csv_number`] writes it (no allocation; for
+/// streamed CSV rows).
+pub fn push_csv_number(out: &mut String, v: f64) {
+    use std::fmt::Write;
     let a = v.abs();
     if v == 0.0 || (1e-4..1e15).contains(&a) || !v.is_finite() {
-        format!("{v}")
+        write!(out, "{v}").expect("writing to a String");
     } else {
-        format!("{v:e}")
+        write!(out, "{v:e}").expect("writing to a String");
     }
 }
 

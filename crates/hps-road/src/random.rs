@@ -21,7 +21,8 @@
 //!
 //! **Evaluation.** `z` and its exact slope are computed at `N` nodes over one
 //! half-period D by two inverse FFTs (the `½` bin offset is a modulation by
-//! `e^{iπx/D}`), and evaluated between nodes by cubic Hermite interpolation,
+//! `e^{iπx/D}`; a long road's table is computed in parts of at most 2¹⁸
+//! points, so memory is the table's 16 bytes per node), and evaluated between nodes by cubic Hermite interpolation,
 //! extended by the antisymmetry. `N` (a power of two) is chosen from the
 //! Hermite error bound `h⁴/384 max|z⁗|`, with `max|z⁗|` taken as 4 × its RMS,
 //! so that the interpolation error is below 1e-7 × the RMS height (the
@@ -229,23 +230,68 @@ impl RandomRoad {
 /// `[z, dz/dx]` at `x_m = m D/N`, `m = 0 … N`, for components starting at bin
 /// `k_lo`: `z(x_m) = Re(e^{iπ m/N} Σ_k c_k e^{i2π k m/N})` with
 /// `c_k = a_k e^{iφ_k}`, and the slope with `c_k · i 2π n_k`.
+/// Largest FFT length of one part of the table (see [`tabulate_in_parts`]):
+/// 2¹⁸ points, so the FFT buffers and scratch take 12 MB whatever the road's
+/// length, and the table itself (16 bytes per node) dominates memory.
+const MAX_PART: usize = 1 << 18;
+
+/// The node table `[z(x_m), z'(x_m)]`, `x_m = m D / n`, and one node more
+/// (the antisymmetric continuation), computed in as many parts as keep
+/// each FFT at most [`MAX_PART`] long.
 fn tabulate(components: &[Component], k_lo: usize, n: usize) -> Vec<[f64; 2]> {
-    let mut hz = vec![Complex64::new(0.0, 0.0); n];
-    let mut hs = vec![Complex64::new(0.0, 0.0); n];
-    for (j, c) in components.iter().enumerate() {
-        let ck = Complex64::from_polar(c.amplitude, c.phase);
-        hz[k_lo + j] = ck;
-        hs[k_lo + j] = ck * Complex64::new(0.0, 2.0 * PI * c.wavenumber);
-    }
-    let fft = FftPlannerScalar::new().plan_fft_inverse(n);
-    fft.process(&mut hz);
-    fft.process(&mut hs);
-    let mut nodes: Vec<[f64; 2]> = (0..n)
-        .map(|m| {
+    tabulate_in_parts(components, k_lo, n, (n / MAX_PART).max(1))
+}
+
+/// [`tabulate`] by `parts` inverse FFTs of length `L = n / parts` each
+/// (`parts` a power of two dividing `n`): the nodes `m = parts·j + r` of
+/// part `r` are
+///
+/// ```text
+///   Σ_k c_k ω^{k m} = Σ_{k1<L} ω_L^{k1 j} · ω^{k1 r} Σ_{s<parts} c_{k1+Ls} e^{2πi s r/parts},
+/// ```
+///
+/// with `ω = e^{2πi/n}` (a decimation in the output index). One part is the
+/// plain length-n transform, computed exactly as before the split.
+fn tabulate_in_parts(
+    components: &[Component],
+    k_lo: usize,
+    n: usize,
+    parts: usize,
+) -> Vec<[f64; 2]> {
+    assert!(parts.is_power_of_two() && n % parts == 0, "parts divide n");
+    let len = n / parts;
+    let mut nodes: Vec<[f64; 2]> = Vec::with_capacity(n + 1);
+    nodes.resize(n, [0.0, 0.0]);
+    let fft = FftPlannerScalar::new().plan_fft_inverse(len);
+    let mut scratch = vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+    let mut hz = vec![Complex64::new(0.0, 0.0); len];
+    let mut hs = vec![Complex64::new(0.0, 0.0); len];
+    for r in 0..parts {
+        hz.iter_mut().for_each(|c| *c = Complex64::new(0.0, 0.0));
+        hs.iter_mut().for_each(|c| *c = Complex64::new(0.0, 0.0));
+        for (j, c) in components.iter().enumerate() {
+            let k = k_lo + j;
+            let ck = Complex64::from_polar(c.amplitude, c.phase);
+            let sk = ck * Complex64::new(0.0, 2.0 * PI * c.wavenumber);
+            let k1 = k % len;
+            if parts == 1 {
+                hz[k1] = ck;
+                hs[k1] = sk;
+            } else {
+                // ω^{k1 r} e^{2πi s r/parts} = e^{2πi r (k1 + L s)/n} = ω^{r k}.
+                let w = Complex64::from_polar(1.0, 2.0 * PI * (r * k % n) as f64 / n as f64);
+                hz[k1] += ck * w;
+                hs[k1] += sk * w;
+            }
+        }
+        fft.process_with_scratch(&mut hz, &mut scratch);
+        fft.process_with_scratch(&mut hs, &mut scratch);
+        for j in 0..len {
+            let m = parts * j + r;
             let rot = Complex64::from_polar(1.0, PI * m as f64 / n as f64);
-            [(rot * hz[m]).re, (rot * hs[m]).re]
-        })
-        .collect();
+            nodes[m] = [(rot * hz[j]).re, (rot * hs[j]).re];
+        }
+    }
     let first = nodes[0];
     nodes.push([-first[0], -first[1]]);
     nodes
@@ -270,5 +316,40 @@ impl RoadProfile for RandomRoad {
         let [z1, s1] = self.nodes[i + 1];
         let (z, s) = hermite(theta, self.dx, z0, s0, z1, s1);
         (sign * z, sign * s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Second method: the table computed in 1, 2, 8 and 32 parts agrees with
+    /// the single length-n transform to rounding (1e-12 of the largest node).
+    #[test]
+    fn the_table_in_parts_equals_the_whole_transform() {
+        let spec = RandomRoadSpec {
+            class: RoadClass::C,
+            band: Band::new(0.01, 10.0).unwrap(),
+            length: 200.0,
+            seed: 7,
+        };
+        let road = RandomRoad::synthesize(&spec).unwrap();
+        let n = road.nodes.len() - 1;
+        let k_lo = (0.01 * 200.0 - 0.5_f64).ceil() as usize;
+        let whole = tabulate_in_parts(&road.components, k_lo, n, 1);
+        assert_eq!(whole, road.nodes, "the default path is the whole transform");
+        let scale = whole
+            .iter()
+            .flat_map(|v| v.iter().map(|x| x.abs()))
+            .fold(0.0, f64::max);
+        for parts in [2, 8, 32] {
+            let split = tabulate_in_parts(&road.components, k_lo, n, parts);
+            let err = whole
+                .iter()
+                .zip(&split)
+                .flat_map(|(a, b)| [(a[0] - b[0]).abs(), (a[1] - b[1]).abs()])
+                .fold(0.0, f64::max);
+            assert!(err <= 1e-12 * scale, "{parts} parts: {err:e} of {scale:e}");
+        }
     }
 }

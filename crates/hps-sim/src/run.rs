@@ -61,6 +61,9 @@ pub enum SimError {
     Road(#[from] hps_road::RoadError),
     #[error("integrator: {0}")]
     Integrator(String),
+    /// The sample sink failed (for example a full disk) at `time`, s.
+    #[error("output failed at t = {time:.3} s: {source}")]
+    Output { time: f64, source: SinkError },
 }
 
 /// Why a run ended.
@@ -164,6 +167,98 @@ pub struct Histories {
     pub state: Vec<Vec<f64>>,
 }
 
+/// One output sample, as a run hands it to its [`SampleSink`] (SI,
+/// absolute values as in [`Histories`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Sample<'a> {
+    /// Time, s.
+    pub time: f64,
+    /// Road height under each axle, m.
+    pub road_height: &'a [f64],
+    /// Every internal variable at the sample (tyre forces, strokes, pressures, flows).
+    pub internals: &'a Internals,
+    /// Reynolds number of each conductor's flow.
+    pub reynolds: &'a [f64],
+    /// The model's full state (ODE state and weighting states).
+    pub state: &'a [f64],
+}
+
+/// Why a sink refused a sample (for example a full disk): the run stops.
+pub type SinkError = Box<dyn std::error::Error + Send + Sync>;
+
+/// Where a run's samples go as they are computed: collected in memory
+/// ([`Histories`]), or streamed (a file writer, a decimated figure), so
+/// memory need not grow with the length of the run.
+pub trait SampleSink {
+    /// Receives the next sample (samples come in time order, at the
+    /// settings' rate from t = 0). An error stops the run, and
+    /// [`simulate_into`] returns it as [`SimError::Output`].
+    fn sample(&mut self, s: &Sample<'_>) -> Result<(), SinkError>;
+}
+
+impl Histories {
+    /// Empty histories for a model, with room for `n_samples` samples.
+    pub fn with_capacity(model: &Model, n_samples: usize) -> Histories {
+        let chans = |k: usize| vec![Vec::with_capacity(n_samples); k];
+        let (na, nu, nc) = (model.axles.len(), model.units.len(), model.conductors.len());
+        Histories {
+            time: Vec::with_capacity(n_samples),
+            road_height: chans(na),
+            tyre_force: chans(na),
+            strut_force: chans(nu),
+            stroke: chans(nu),
+            p3_abs: chans(nu),
+            p1: chans(nu),
+            valve_flow: chans(nu),
+            conductor_flow: chans(nc),
+            reynolds: chans(nc),
+            state: Vec::with_capacity(n_samples),
+        }
+    }
+}
+
+impl SampleSink for Histories {
+    fn sample(&mut self, s: &Sample<'_>) -> Result<(), SinkError> {
+        let ws = s.internals;
+        self.time.push(s.time);
+        for (a, r) in s.road_height.iter().enumerate() {
+            self.road_height[a].push(*r);
+            self.tyre_force[a].push(ws.tyre_force[a]);
+        }
+        for u in 0..self.stroke.len() {
+            self.strut_force[u].push(ws.strut_force[u]);
+            self.stroke[u].push(ws.stroke[u]);
+            self.p3_abs[u].push(ws.p3_abs[u]);
+            self.p1[u].push(ws.p1[u]);
+            self.valve_flow[u].push(ws.valve_flow[u]);
+        }
+        for (c, q) in ws.conductor_flow.iter().enumerate() {
+            self.conductor_flow[c].push(*q);
+            self.reynolds[c].push(s.reynolds[c]);
+        }
+        self.state.push(s.state.to_vec());
+        Ok(())
+    }
+}
+
+/// How a run ended and what it noticed, without its samples (which went
+/// to a [`SampleSink`]).
+#[derive(Clone, Debug)]
+pub struct RunReport {
+    pub status: RunStatus,
+    pub events: Vec<Event>,
+    pub summary: Summary,
+    /// Number of samples handed to the sink.
+    pub samples: usize,
+}
+
+impl RunReport {
+    /// Human-readable warnings; see [`SimResult::warnings`].
+    pub fn warnings(&self, model: &Model, settings: &SimSettings) -> Vec<String> {
+        warnings(&self.status, &self.events, &self.summary, model, settings)
+    }
+}
+
 /// The result of a run: status, histories, events and summary.
 #[derive(Clone, Debug)]
 pub struct SimResult {
@@ -177,8 +272,20 @@ impl SimResult {
     /// Human-readable warnings (Reynolds above 2300, cavitation margin, lift-off,
     /// stroke limits), each naming what and when.
     pub fn warnings(&self, model: &Model, settings: &SimSettings) -> Vec<String> {
+        warnings(&self.status, &self.events, &self.summary, model, settings)
+    }
+}
+
+fn warnings(
+    status: &RunStatus,
+    events: &[Event],
+    summary: &Summary,
+    model: &Model,
+    settings: &SimSettings,
+) -> Vec<String> {
+    {
         let mut w = Vec::new();
-        for (c, &(re, t)) in self.summary.max_reynolds.iter().enumerate() {
+        for (c, &(re, t)) in summary.max_reynolds.iter().enumerate() {
             let law = &model.conductors[c].law;
             if re > REYNOLDS_LIMIT && law.friction == ConductorFriction::Laminar {
                 w.push(format!(
@@ -187,7 +294,7 @@ impl SimResult {
                 ));
             }
         }
-        for (c, &(f, alpha)) in self.summary.flow_frequency_womersley.iter().enumerate() {
+        for (c, &(f, alpha)) in summary.flow_frequency_womersley.iter().enumerate() {
             let law = &model.conductors[c].law;
             if alpha > QUASI_STEADY_WOMERSLEY_LIMIT && law.dynamics != ConductorDynamics::Unsteady {
                 w.push(format!(
@@ -197,7 +304,7 @@ impl SimResult {
                 ));
             }
         }
-        for (u, &(p, t)) in self.summary.min_p1_abs.iter().enumerate() {
+        for (u, &(p, t)) in summary.min_p1_abs.iter().enumerate() {
             if p < settings.cavitation_margin_pa {
                 w.push(format!(
                     "unit {}: oil pressure P1 fell to {:.1} kPa absolute at t = {t:.3} s (below the {:.0} kPa cavitation margin)",
@@ -207,7 +314,7 @@ impl SimResult {
                 ));
             }
         }
-        for e in &self.events {
+        for e in events {
             match e {
                 Event::LiftOff { axle, time } => {
                     w.push(format!("axle {axle}: tyre lifted off at t = {time:.3} s"))
@@ -223,12 +330,12 @@ impl SimResult {
                 Event::TouchDown { .. } => {}
             }
         }
-        if let RunStatus::GasBottomedOut { unit, time } = &self.status {
+        if let RunStatus::GasBottomedOut { unit, time } = status {
             w.push(format!(
                 "unit {unit}: gas volume ran out at t = {time:.3} s; the run stopped there"
             ));
         }
-        if let RunStatus::IntegratorFailed { time, reason } = &self.status {
+        if let RunStatus::IntegratorFailed { time, reason } = status {
             w.push(format!(
                 "the integrator stopped at t = {time:.3} s: {reason}"
             ));
@@ -342,7 +449,12 @@ struct Recorder<'a, R> {
     n_samples: usize,
     buf: Vec<f64>,
     dx: Vec<f64>,
-    h: Histories,
+    /// Where the samples go, how many went, and the error that stopped it.
+    sink: &'a mut dyn SampleSink,
+    samples: usize,
+    sink_error: Option<SinkError>,
+    /// Scratch: Reynolds number per conductor at a sample.
+    reynolds: Vec<f64>,
     events: Vec<Event>,
     lifted: Vec<bool>,
     beyond_limit: Vec<bool>,
@@ -410,34 +522,20 @@ impl<R: RoadProfile> Recorder<'_, R> {
     }
 
     /// Evaluates the outputs at sample time `t`, state `x`, tracks events and
-    /// extremes there, and appends them to the histories.
+    /// extremes there, and hands them to the sink.
     fn sample(&mut self, t: f64, x: &[f64]) {
         let mut dx = std::mem::take(&mut self.dx);
         let ok = self.sys.eval(t, x, &mut dx).is_ok();
         self.dx = dx;
-        if !ok {
+        if !ok || self.sink_error.is_some() {
             return;
         }
         let shared = Rc::clone(&self.sys.ws);
         let ws = shared.borrow();
         self.observe(t, &ws);
         let m = self.sys.model;
-        let h = &mut self.h;
-        h.time.push(t);
-        for (a, r) in self.sys.zr.iter().enumerate() {
-            h.road_height[a].push(*r);
-            h.tyre_force[a].push(ws.tyre_force[a]);
-        }
-        for u in 0..m.units.len() {
-            h.strut_force[u].push(ws.strut_force[u]);
-            h.stroke[u].push(ws.stroke[u]);
-            h.p3_abs[u].push(ws.p3_abs[u]);
-            h.p1[u].push(ws.p1[u]);
-            h.valve_flow[u].push(ws.valve_flow[u]);
-        }
         for (c, q) in ws.conductor_flow.iter().enumerate() {
-            h.conductor_flow[c].push(*q);
-            h.reynolds[c].push(m.reynolds(c, *q));
+            self.reynolds[c] = m.reynolds(c, *q);
             let (sq, dsq, last) = &mut self.flow_moments[c];
             *sq += q * q;
             if let Some(p) = *last {
@@ -445,7 +543,17 @@ impl<R: RoadProfile> Recorder<'_, R> {
             }
             *last = Some(*q);
         }
-        h.state.push(self.sys.full.clone());
+        let sample = Sample {
+            time: t,
+            road_height: &self.sys.zr,
+            internals: &ws,
+            reynolds: &self.reynolds,
+            state: &self.sys.full,
+        };
+        match self.sink.sample(&sample) {
+            Ok(()) => self.samples += 1,
+            Err(e) => self.sink_error = Some(e),
+        }
     }
 }
 
@@ -460,7 +568,9 @@ impl<R: RoadProfile> Observer for Recorder<'_, R> {
 
     fn step(&mut self, step: &AcceptedStep<'_>) -> Control {
         while self.next_sample < self.n_samples {
-            let ts = self.next_sample as f64 * self.dt;
+            // The last sample time k·dt may exceed t_end by an ulp
+            // (k·(1/fs) against k/fs): it is t_end.
+            let ts = (self.next_sample as f64 * self.dt).min(self.t_end);
             if ts > step.t_new {
                 break;
             }
@@ -475,7 +585,7 @@ impl<R: RoadProfile> Observer for Recorder<'_, R> {
         let last = Rc::clone(&self.last);
         self.observe(step.t_new, &last.borrow());
         (self.progress)(step.t_new / self.t_end);
-        if self.bottomed.is_some() {
+        if self.bottomed.is_some() || self.sink_error.is_some() {
             Control::Stop
         } else {
             Control::Continue
@@ -497,8 +607,15 @@ pub fn state_atol(model: &Model, atol: f64) -> Vec<f64> {
         .collect()
 }
 
+/// Number of samples a run of `t_end` s at `sample_rate_hz` produces
+/// (t = 0 included), if it finishes.
+pub fn sample_count(t_end: f64, sample_rate_hz: f64) -> usize {
+    (t_end / (1.0 / sample_rate_hz) + 1e-9).floor() as usize + 1
+}
+
 /// Runs the model from its static equilibrium at t = 0 to `t_end` (s) over
-/// the given road, sampling at `settings.sample_rate_hz` from t = 0.
+/// the given road, sampling at `settings.sample_rate_hz` from t = 0, and
+/// collects every history in memory.
 /// `progress` receives the fraction done (for a progress bar; pass `&mut |_| {}`).
 pub fn simulate<R: RoadProfile>(
     model: &Model,
@@ -507,6 +624,31 @@ pub fn simulate<R: RoadProfile>(
     settings: &SimSettings,
     progress: &mut dyn FnMut(f64),
 ) -> Result<SimResult, SimError> {
+    let n = if t_end.is_finite() && settings.sample_rate_hz.is_finite() {
+        sample_count(t_end.max(0.0), settings.sample_rate_hz.max(0.0)).min(1 << 24)
+    } else {
+        0
+    };
+    let mut h = Histories::with_capacity(model, n);
+    let r = simulate_into(model, road, t_end, settings, &mut h, progress)?;
+    Ok(SimResult {
+        status: r.status,
+        histories: h,
+        events: r.events,
+        summary: r.summary,
+    })
+}
+
+/// [`simulate`] with the samples handed to `sink` as they are computed
+/// (memory does not grow with the run's length).
+pub fn simulate_into<R: RoadProfile>(
+    model: &Model,
+    road: &AxleInputs<R>,
+    t_end: f64,
+    settings: &SimSettings,
+    sink: &mut dyn SampleSink,
+    progress: &mut dyn FnMut(f64),
+) -> Result<RunReport, SimError> {
     let check = |field: &'static str, v: f64, expected: &'static str| -> Result<(), SimError> {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -547,8 +689,7 @@ pub fn simulate<R: RoadProfile>(
     let na = model.axles.len();
     let (nu, nc) = (model.units.len(), model.conductors.len());
     let dt = 1.0 / settings.sample_rate_hz;
-    let n_samples = (t_end / dt + 1e-9).floor() as usize + 1;
-    let chans = |k: usize| vec![Vec::with_capacity(n_samples); k];
+    let n_samples = sample_count(t_end, settings.sample_rate_hz);
     let last = Rc::new(RefCell::new(model.workspace()));
     let mut rec = Recorder {
         sys: Driven::new(
@@ -564,19 +705,10 @@ pub fn simulate<R: RoadProfile>(
         n_samples,
         buf: vec![0.0; n],
         dx: vec![0.0; n],
-        h: Histories {
-            time: Vec::with_capacity(n_samples),
-            road_height: chans(na),
-            tyre_force: chans(na),
-            strut_force: chans(nu),
-            stroke: chans(nu),
-            p3_abs: chans(nu),
-            p1: chans(nu),
-            valve_flow: chans(nu),
-            conductor_flow: chans(nc),
-            reynolds: chans(nc),
-            state: Vec::with_capacity(n_samples),
-        },
+        sink,
+        samples: 0,
+        sink_error: None,
+        reynolds: vec![0.0; nc],
         events: Vec::new(),
         lifted: vec![false; na],
         beyond_limit: vec![false; nu],
@@ -599,6 +731,10 @@ pub fn simulate<R: RoadProfile>(
     let x0 = &model.equilibrium()[..n];
     let mut sys = Driven::new(model, road, last, weighting);
     let outcome = integrate(&mut sys, 0.0, x0, t_end, &breakpoints, &ode, &mut rec);
+    if let Some(source) = rec.sink_error.take() {
+        let time = rec.samples as f64 * dt;
+        return Err(SimError::Output { time, source });
+    }
     let status = match outcome {
         Ok(o) => {
             rec.summary.steps_accepted = o.stats.accepted;
@@ -619,7 +755,7 @@ pub fn simulate<R: RoadProfile>(
         },
         Err(e) => return Err(SimError::Integrator(e.to_string())),
     };
-    let samples = rec.h.time.len();
+    let samples = rec.samples;
     for (c, &(sq, dsq, _)) in rec.flow_moments.iter().enumerate() {
         if samples > 1 && sq > 0.0 {
             let rate = (dsq / (samples - 1) as f64).sqrt();
@@ -630,11 +766,11 @@ pub fn simulate<R: RoadProfile>(
             rec.summary.flow_frequency_womersley[c] = (f, alpha);
         }
     }
-    Ok(SimResult {
+    Ok(RunReport {
         status,
-        histories: rec.h,
         events: rec.events,
         summary: rec.summary,
+        samples,
     })
 }
 

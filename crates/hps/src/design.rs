@@ -40,6 +40,11 @@ pub mod lim {
     /// a run holds about `samples × (9 axles + 2 conductors + states + 1) × 8`
     /// bytes, 0.35 GB for the paper's truck at the cap.
     pub const MAX_SAMPLES: f64 = 1e6;
+    /// Samples of a history `simulate` streams to its CSV
+    /// ([`super::check_streamed_samples`]): memory stays constant, the CSV
+    /// takes about `samples × columns × 20` bytes (12 GB for the paper's
+    /// truck at the cap; a 100 km road at 18 km/h and 200 Hz).
+    pub const MAX_STREAMED_SAMPLES: f64 = 2e7;
 }
 
 /// A clap value parser accepting a number in `lo..=hi`; clap names the flag
@@ -68,12 +73,21 @@ pub fn in_range(what: &str, v: f64, (lo, hi, unit): lim::Range<f64>) -> Result<f
 /// Checks the length of one time history: `duration_s × rate_hz` samples at
 /// most [`lim::MAX_SAMPLES`].
 pub fn check_samples(what: &str, duration_s: f64, rate_hz: f64) -> Result<()> {
+    check_sample_cap(what, duration_s, rate_hz, lim::MAX_SAMPLES)
+}
+
+/// [`check_samples`] for a history streamed to a file: at most
+/// [`lim::MAX_STREAMED_SAMPLES`].
+pub fn check_streamed_samples(what: &str, duration_s: f64, rate_hz: f64) -> Result<()> {
+    check_sample_cap(what, duration_s, rate_hz, lim::MAX_STREAMED_SAMPLES)
+}
+
+fn check_sample_cap(what: &str, duration_s: f64, rate_hz: f64, cap: f64) -> Result<()> {
     let n = duration_s * rate_hz;
-    if !(n.is_finite() && n <= lim::MAX_SAMPLES) {
+    if !(n.is_finite() && n <= cap) {
         bail!(
-            "{what}: {duration_s:.0} s at {rate_hz} Hz is {n:.3e} samples; expected at most {:e} \
-             (shorten --distance-m, raise --speed-kmh or lower --sample-rate-hz)",
-            lim::MAX_SAMPLES
+            "{what}: {duration_s:.0} s at {rate_hz} Hz is {n:.3e} samples; expected at most {cap:e} \
+             (shorten --distance-m, raise --speed-kmh or lower --sample-rate-hz)"
         );
     }
     Ok(())

@@ -4,8 +4,9 @@
 //! (`units[0].stroke_limits_m: …`).
 //!
 //! Writing: every output of every command goes through one [`OutputSet`]:
-//! the files are gathered in memory, then committed so that the set appears
-//! complete or not at all, and nothing of an existing file is lost:
+//! the files are gathered in memory (or, for a long history, streamed to a
+//! [`StagedFile`] while the run goes on), then committed so that the set
+//! appears complete or not at all, and nothing of an existing file is lost:
 //!
 //! - **files** (`OutputSet::files`): every file is first written in full to a
 //!   temporary sibling `.NAME.hps-tmp.PID` (created new, synced); only when
@@ -510,12 +511,99 @@ enum Target {
     Folder(PathBuf),
 }
 
+/// What one file of a set holds.
+enum Content {
+    /// The bytes, written at commit.
+    Bytes(Vec<u8>),
+    /// Already written, as a temporary beside the target.
+    Staged(StagedFile),
+}
+
+/// A file streamed while a run goes on (a long history), straight into the
+/// temporary `.NAME.hps-tmp.PID` beside its target `NAME`, so its content
+/// never has to be held in memory. It becomes part of an [`OutputSet`] with
+/// [`OutputSet::add_staged`] (under `NAME` or another name in the same
+/// folder) and appears only when the set is committed; dropped, or on a
+/// signal, the temporary (and any folder created for it) is removed.
+pub struct StagedFile {
+    tmp: PathBuf,
+    file: io::BufWriter<fs::File>,
+    /// Bytes left before an injected "disk full" (`HPS_TEST_FAULT`).
+    left: Option<u64>,
+    /// Bytes written so far (they count against the set's fault budget too).
+    written: u64,
+    txn: Txn,
+}
+
+impl StagedFile {
+    /// Starts the file that will become `target` (refused if `target` is a
+    /// folder; missing parent folders are created, stale temporaries swept).
+    pub fn create(target: &Path) -> Result<StagedFile> {
+        if fs::metadata(target).is_ok_and(|m| m.is_dir()) {
+            bail!(
+                "cannot write {}: it is a folder, expected a file (or a path that does not exist)",
+                target.display()
+            );
+        }
+        let name = target
+            .file_name()
+            .and_then(|n| n.to_str())
+            .ok_or_else(|| anyhow!("{}: expected a file name", target.display()))?
+            .to_string();
+        let txn = Txn::new();
+        let dir = parent_of(target);
+        create_dirs(&txn, &dir)?;
+        sweep_stale(&dir, &[name]);
+        let tmp = sibling(target, TMP, std::process::id())?;
+        let file = txn.step(|log| {
+            remove_any(&tmp);
+            let f = fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&tmp)
+                .with_context(|| format!("cannot create {}", tmp.display()))?;
+            log.push(Undo::Temp(tmp.clone()));
+            Ok(f)
+        })?;
+        Ok(StagedFile {
+            tmp,
+            file: io::BufWriter::with_capacity(1 << 16, file),
+            left: Faults::from_env()?.disk_full_after,
+            written: 0,
+            txn,
+        })
+    }
+
+    /// Flushes and syncs the content (errors of a full disk show here).
+    fn finish(&mut self) -> Result<()> {
+        self.file
+            .flush()
+            .and_then(|_| self.file.get_ref().sync_all())
+            .with_context(|| format!("cannot write {}", self.tmp.display()))
+    }
+}
+
+impl Write for StagedFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let n = Limited {
+            inner: &mut self.file,
+            left: &mut self.left,
+        }
+        .write(buf)?;
+        self.written += n as u64;
+        Ok(n)
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        self.file.flush()
+    }
+}
+
 /// Outputs gathered in memory and committed as a set (see the module docs).
 pub struct OutputSet {
     target: Target,
     /// Paths (absolute or relative to the working folder for `Files`,
     /// relative to the folder for `Folder`) and contents.
-    entries: BTreeMap<PathBuf, Vec<u8>>,
+    entries: BTreeMap<PathBuf, Content>,
 }
 
 impl OutputSet {
@@ -538,7 +626,30 @@ impl OutputSet {
     /// Adds one file. The same path twice is an error (one would overwrite
     /// the other).
     pub fn add(&mut self, path: impl Into<PathBuf>, data: impl Into<Vec<u8>>) -> Result<()> {
+        self.insert(path.into(), Content::Bytes(data.into()))
+    }
+
+    /// Adds a file already streamed to `staged` (a file set only), to appear
+    /// at `path`, which must be in the folder `staged` was created for.
+    pub fn add_staged(&mut self, path: impl Into<PathBuf>, staged: StagedFile) -> Result<()> {
         let path = path.into();
+        if let Target::Folder(_) = self.target {
+            bail!(
+                "{}: a streamed file cannot go into a folder set",
+                path.display()
+            );
+        }
+        if parent_of(&path) != parent_of(&staged.tmp) {
+            bail!(
+                "{}: expected a name in the folder of {}",
+                path.display(),
+                staged.tmp.display()
+            );
+        }
+        self.insert(path, Content::Staged(staged))
+    }
+
+    fn insert(&mut self, path: PathBuf, content: Content) -> Result<()> {
         if let Target::Folder(_) = self.target {
             if path.is_absolute()
                 || path
@@ -551,7 +662,7 @@ impl OutputSet {
                 );
             }
         }
-        if self.entries.insert(path.clone(), data.into()).is_some() {
+        if self.entries.insert(path.clone(), content).is_some() {
             bail!(
                 "{}: two outputs of this run have the same name",
                 path.display()
@@ -572,7 +683,7 @@ impl OutputSet {
 
     /// Commits the set: all of it appears, or none of it and every target is
     /// as it was.
-    pub fn commit_with(self, faults: &Faults) -> Result<()> {
+    pub fn commit_with(mut self, faults: &Faults) -> Result<()> {
         let txn = Txn::new();
         let mut budget = faults.disk_full_after;
         let r = match &self.target {
@@ -591,7 +702,7 @@ impl OutputSet {
         }
     }
 
-    fn commit_files(&self, txn: &Txn, budget: &mut Option<u64>, faults: &Faults) -> Result<()> {
+    fn commit_files(&mut self, txn: &Txn, budget: &mut Option<u64>, faults: &Faults) -> Result<()> {
         // Sweep, and refuse a target of the wrong kind, before writing anything.
         let mut dirs: BTreeMap<PathBuf, Vec<String>> = BTreeMap::new();
         for path in self.entries.keys() {
@@ -614,11 +725,40 @@ impl OutputSet {
             sweep_stale(dir, names);
         }
         let pid = std::process::id();
+        // The injected disk fills with what the streamed files already hold.
+        let streamed: u64 = self
+            .entries
+            .values()
+            .map(|c| match c {
+                Content::Staged(f) => f.written,
+                Content::Bytes(_) => 0,
+            })
+            .sum();
+        if let Some(b) = budget {
+            *b = b.saturating_sub(streamed);
+        }
         let mut temps = Vec::new();
-        for (path, data) in &self.entries {
-            let tmp = sibling(path, TMP, pid)?;
-            write_temp_file(txn, &tmp, data, budget)
-                .with_context(|| format!("cannot write {}", path.display()))?;
+        for (path, content) in &mut self.entries {
+            let tmp = match content {
+                Content::Bytes(data) => {
+                    let tmp = sibling(path, TMP, pid)?;
+                    write_temp_file(txn, &tmp, data, budget)
+                        .with_context(|| format!("cannot write {}", path.display()))?;
+                    tmp
+                }
+                Content::Staged(staged) => {
+                    // From now on this commit owns the temporary.
+                    let log = staged.txn.take();
+                    txn.step(|l| {
+                        l.extend(log);
+                        Ok(())
+                    })?;
+                    staged
+                        .finish()
+                        .with_context(|| format!("cannot write {}", path.display()))?;
+                    staged.tmp.clone()
+                }
+            };
             temps.push((tmp, path));
             if let Some(d) = faults.delay_per_file {
                 std::thread::sleep(d);
@@ -693,7 +833,13 @@ impl OutputSet {
             log.push(Undo::Temp(tmp.clone()));
             fs::create_dir(&tmp).with_context(|| format!("cannot create {}", tmp.display()))
         })?;
-        for (rel, data) in &self.entries {
+        for (rel, content) in &self.entries {
+            let Content::Bytes(data) = content else {
+                bail!(
+                    "{}: a streamed file cannot go into a folder set",
+                    rel.display()
+                );
+            };
             let p = tmp.join(rel);
             txn.step(|_| {
                 if let Some(sub) = p.parent() {

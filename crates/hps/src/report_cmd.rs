@@ -10,7 +10,7 @@ use hps_linear::{linearise, modes, OutputSet};
 use hps_model::{solve_statics, Model, StaticCase, Vehicle};
 use hps_report::{Block, Cell, Page, Section, Table};
 use hps_road::{Speed, SpeedBump};
-use hps_sim::{bump_protocol, simulate, SimSettings};
+use hps_sim::{bump_protocol, simulate_into, SimSettings};
 use hps_study::{
     table2, table3, BumpSettings, Design, RoadSpectrum, StochasticSettings, Table3Settings,
 };
@@ -20,7 +20,7 @@ use crate::frf_cmd::{self, DesignFrf};
 use crate::io;
 use crate::linearise_cmd::parse_valve;
 use crate::out::outln;
-use crate::simulate_cmd::tyre_force_figure;
+use crate::simulate_cmd::HistorySink;
 use crate::tables_cmd::{table2_rms, table2_table, table3_rms, table3_table, CALIBRATION_NOTE};
 
 #[derive(clap::Args)]
@@ -518,7 +518,8 @@ pub fn build(
             0.5,
             4.0,
         )?;
-        let run = simulate(&m, &inputs, t_end, &settings, &mut |_| {})?;
+        let mut sink = HistorySink::in_memory(&m, t_end, &settings);
+        let run = simulate_into(&m, &inputs, t_end, &settings, &mut sink, &mut |_| {})?;
         if let Some(time_s) = run.status.stopped_at() {
             return Err(hps_study::StudyError::RunFailed {
                 design: d.label(),
@@ -529,19 +530,14 @@ pub fn build(
             .into());
         }
         let stem = frf_cmd::file_stem(&d.label());
-        let fig = tyre_force_figure(
-            &m,
-            &run,
-            &format!("Bump at 5 km/h, {}", d.label()),
-            Vec::new(),
-        );
+        let fig = sink.figure(&format!("Bump at 5 km/h, {}", d.label()), Vec::new());
         let src = files.add(
             &format!("bump/bump_{stem}.svg"),
             hps_report::time_series_svg(&fig)?,
         );
         files.add(
             &format!("bump/bump_{stem}.csv"),
-            hps_report::csv(&crate::simulate_cmd::histories_table(&m, &run)?),
+            sink.csv_text().expect("an in-memory sink").to_string(),
         );
         bump_blocks.push(Block::Figure {
             src,

@@ -1,21 +1,33 @@
 //! `hps simulate bump|road`: nonlinear time-domain runs, with a CSV of every
 //! history (unit-suffixed columns), a Figs. 4–7 style SVG of the tyre forces
 //! and a summary with warnings on stdout.
+//!
+//! The histories are streamed while the integration runs ([`HistorySink`]):
+//! rows go to a writer thread that formats them into the CSV's temporary
+//! file (on the second core), and the figure keeps only each pixel column's
+//! extremes, so memory does not grow with the road's length.
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
+use std::sync::mpsc::{sync_channel, SyncSender};
+use std::thread::JoinHandle;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use hps_model::Model;
-use hps_report::{Cell, Marker, Series, Table, TimeFigure, TimePanel};
+use hps_report::{
+    Cell, Marker, MinMaxDecimator, Series, Table, TimeFigure, TimePanel, TIME_FIGURE_COLUMNS,
+};
 use hps_road::{
     AxleInputs, Band, MeasuredRoad, RampIn, RandomRoad, RandomRoadSpec, RoadClass, RoadProfile,
     Speed, SpeedBump,
 };
-use hps_sim::{bump_protocol, simulate, SimResult, SimSettings};
+use hps_sim::{
+    bump_protocol, sample_count, simulate_into, RunReport, Sample, SampleSink, SimSettings,
+    SinkError,
+};
 
-use crate::design::{check_samples, in_range, lim, ranged, DesignArgs};
-use crate::io;
+use crate::design::{check_streamed_samples, in_range, lim, ranged, DesignArgs};
+use crate::io::{self, StagedFile};
 use crate::out::outln;
 
 #[derive(clap::Subcommand)]
@@ -120,13 +132,14 @@ fn settings(c: &Common) -> Result<SimSettings> {
     })
 }
 
-/// Runs with a progress bar on stderr when it is a terminal.
+/// Runs into `sink` with a progress bar on stderr when it is a terminal.
 pub fn run_with_progress<R: RoadProfile>(
     model: &Model,
     inputs: &AxleInputs<R>,
     t_end: f64,
     s: &SimSettings,
-) -> Result<SimResult> {
+    sink: &mut dyn SampleSink,
+) -> Result<RunReport> {
     let bar = std::io::stderr().is_terminal().then(|| {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(
@@ -140,11 +153,11 @@ pub fn run_with_progress<R: RoadProfile>(
             b.set_position((f * 1000.0) as u64);
         }
     };
-    let r = simulate(model, inputs, t_end, s, &mut progress)?;
+    let r = simulate_into(model, inputs, t_end, s, sink, &mut progress);
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    Ok(r)
+    Ok(r?)
 }
 
 /// The vehicle with its design flags, its model, the run settings and the speed.
@@ -162,8 +175,7 @@ pub fn run(which: Which) -> Result<()> {
             let (vehicle, model, s, speed) = prepare(&a.common, a.speed_kmh)?;
             let bump = SpeedBump::new(a.height_m, a.length_m).context("--height-m / --length-m")?;
             let (inputs, t_end) = bump_protocol(&model, bump, speed, 0.5, 4.0)?;
-            check_samples("simulate bump", t_end, s.sample_rate_hz)?;
-            let result = run_with_progress(&model, &inputs, t_end, &s)?;
+            check_streamed_samples("simulate bump", t_end, s.sample_rate_hz)?;
             let markers = model
                 .axles
                 .iter()
@@ -182,16 +194,15 @@ pub fn run(which: Which) -> Result<()> {
                 a.height_m * 1e3,
                 a.length_m
             );
-            finish(
-                &model,
-                &result,
+            let run = Streamed {
+                model: &model,
                 t_end,
-                &s,
-                &a.common.out,
-                "bump",
-                &caption,
-                markers,
-            )
+                settings: &s,
+                out: &a.common.out,
+                stem: "bump",
+                caption: &caption,
+            };
+            run.run(&inputs, markers)
         }
         Which::Road(a) => {
             let (vehicle, model, s, speed) = prepare(&a.common, a.speed_kmh)?;
@@ -205,29 +216,31 @@ pub fn run(which: Which) -> Result<()> {
                 let inputs = AxleInputs::new(road, speed, positions.clone(), x0)?;
                 let t_end =
                     (x1 - x0 + positions.last().copied().unwrap_or(0.0)) / speed.mps() + 3.0;
-                check_samples("simulate road (measured profile)", t_end, s.sample_rate_hz)?;
-                let result = run_with_progress(&model, &inputs, t_end, &s)?;
+                check_streamed_samples(
+                    "simulate road (measured profile)",
+                    t_end,
+                    s.sample_rate_hz,
+                )?;
                 let caption = format!(
                     "{}: measured road {} at {:.0} km/h",
                     vehicle.name,
                     path.display(),
                     a.speed_kmh
                 );
-                return finish(
-                    &model,
-                    &result,
+                let run = Streamed {
+                    model: &model,
                     t_end,
-                    &s,
-                    &a.common.out,
-                    "road",
-                    &caption,
-                    Vec::new(),
-                );
+                    settings: &s,
+                    out: &a.common.out,
+                    stem: "road",
+                    caption: &caption,
+                };
+                return run.run(&inputs, Vec::new());
             }
             let class = parse_class(&a.class)?;
             let band = parse_band(&a.band_cycles_per_m)?;
             let t_end = 6.0 + a.distance_m / speed.mps() + positions_last(&model) / speed.mps();
-            check_samples("simulate road", t_end, s.sample_rate_hz)?;
+            check_streamed_samples("simulate road", t_end, s.sample_rate_hz)?;
             let spec = RandomRoadSpec {
                 class,
                 band,
@@ -236,7 +249,6 @@ pub fn run(which: Which) -> Result<()> {
             };
             let road = RampIn::over_duration(RandomRoad::synthesize(&spec)?, 0.0, 3.0, speed)?;
             let inputs = AxleInputs::new(road, speed, positions, 0.0)?;
-            let result = run_with_progress(&model, &inputs, t_end, &s)?;
             let caption = format!(
                 "{}: ISO 8608 class {} ({}-{} cycles/m, seed {}) at {:.0} km/h",
                 vehicle.name,
@@ -246,16 +258,15 @@ pub fn run(which: Which) -> Result<()> {
                 a.seed,
                 a.speed_kmh
             );
-            finish(
-                &model,
-                &result,
+            let run = Streamed {
+                model: &model,
                 t_end,
-                &s,
-                &a.common.out,
-                "road",
-                &caption,
-                Vec::new(),
-            )
+                settings: &s,
+                out: &a.common.out,
+                stem: "road",
+                caption: &caption,
+            };
+            run.run(&inputs, Vec::new())
         }
     }
 }
@@ -264,65 +275,226 @@ fn positions_last(model: &Model) -> f64 {
     model.axles.iter().map(|a| a.x).fold(0.0, f64::max)
 }
 
-/// The CSV of every history, columns carrying their units.
-pub fn histories_table(model: &Model, r: &SimResult) -> Result<Table> {
-    let h = &r.histories;
+/// The CSV columns of a run's histories, each carrying its unit.
+pub fn history_headers(model: &Model) -> Vec<String> {
     let mut headers = vec!["time_s".to_string()];
-    let mut cols: Vec<&Vec<f64>> = Vec::new();
-    for (i, a) in model.axles.iter().enumerate() {
+    for a in &model.axles {
         headers.push(format!("z_r_{}_m", a.name));
-        cols.push(&h.road_height[i]);
         headers.push(format!("F_t_{}_n", a.name));
-        cols.push(&h.tyre_force[i]);
     }
-    for (u, up) in model.units.iter().enumerate() {
-        for (name, v) in [
-            ("F_s", &h.strut_force[u]),
-            ("delta", &h.stroke[u]),
-            ("P3_abs", &h.p3_abs[u]),
-            ("P1", &h.p1[u]),
-            ("q_v", &h.valve_flow[u]),
+    for up in &model.units {
+        for (name, unit) in [
+            ("F_s", "n"),
+            ("delta", "m"),
+            ("P3_abs", "pa"),
+            ("P1", "pa"),
+            ("q_v", "m3_per_s"),
         ] {
-            let unit = match name {
-                "F_s" => "n",
-                "delta" => "m",
-                "q_v" => "m3_per_s",
-                _ => "pa",
-            };
             headers.push(format!("{name}_{}_{unit}", up.name));
-            cols.push(v);
         }
     }
-    for (c, cd) in model.conductors.iter().enumerate() {
+    for cd in &model.conductors {
         headers.push(format!("q_c_{}_m3_per_s", cd.name));
-        cols.push(&h.conductor_flow[c]);
         headers.push(format!("Re_{}", cd.name));
-        cols.push(&h.reynolds[c]);
     }
-    let mut t = Table::new(headers)?;
-    for k in 0..h.time.len() {
-        let mut row = vec![h.time[k]];
-        row.extend(cols.iter().map(|c| c[k]));
-        t.push_numbers(&row)?;
-    }
-    Ok(t)
+    headers
 }
 
-/// The Figs. 4–7 style tyre-force figure: the front axle, then the others.
+/// Appends one sample's values in the order of [`history_headers`].
+fn push_history_row(row: &mut Vec<f64>, s: &Sample<'_>) {
+    let ws = s.internals;
+    row.push(s.time);
+    for (a, z) in s.road_height.iter().enumerate() {
+        row.push(*z);
+        row.push(ws.tyre_force[a]);
+    }
+    for u in 0..ws.stroke.len() {
+        row.extend([
+            ws.strut_force[u],
+            ws.stroke[u],
+            ws.p3_abs[u],
+            ws.p1[u],
+            ws.valve_flow[u],
+        ]);
+    }
+    for (c, q) in ws.conductor_flow.iter().enumerate() {
+        row.push(*q);
+        row.push(s.reynolds[c]);
+    }
+}
+
+/// Formats rows of `ncols` values as CSV lines ([`hps_report::push_csv_number`]).
+fn push_csv_rows(out: &mut String, values: &[f64], ncols: usize) {
+    for row in values.chunks(ncols) {
+        for (j, v) in row.iter().enumerate() {
+            if j > 0 {
+                out.push(',');
+            }
+            hps_report::push_csv_number(out, *v);
+        }
+        out.push('\n');
+    }
+}
+
+/// Rows per batch handed to the CSV writer thread.
+const ROWS_PER_BATCH: usize = 512;
+
+/// Where [`HistorySink`] puts the CSV.
+enum CsvOut {
+    /// Kept as text (the report's short bump runs).
+    Memory(String),
+    /// Sent in batches to a writer thread that streams them to a staged file.
+    Stream {
+        tx: Option<SyncSender<Vec<f64>>>,
+        batch: Vec<f64>,
+        writer: Option<JoinHandle<Result<StagedFile>>>,
+    },
+}
+
+/// A run's outputs, built while it runs: the CSV of every history
+/// ([`history_headers`]) and the tyre-force figure's series, min/max
+/// decimated per pixel column ([`MinMaxDecimator`]; a history of at most
+/// `2 × TIME_FIGURE_COLUMNS` samples is drawn whole).
+pub struct HistorySink<'a> {
+    model: &'a Model,
+    ncols: usize,
+    row: Vec<f64>,
+    csv: CsvOut,
+    tyre_kn: Vec<MinMaxDecimator>,
+}
+
+impl<'a> HistorySink<'a> {
+    fn new(model: &'a Model, t_end: f64, settings: &SimSettings, csv: CsvOut) -> Self {
+        let n = sample_count(t_end, settings.sample_rate_hz);
+        let ncols = history_headers(model).len();
+        HistorySink {
+            model,
+            ncols,
+            row: Vec::with_capacity(ncols),
+            csv,
+            tyre_kn: (0..model.axles.len())
+                .map(|_| MinMaxDecimator::new(0.0, t_end, TIME_FIGURE_COLUMNS, n))
+                .collect(),
+        }
+    }
+
+    /// Keeps the CSV in memory.
+    pub fn in_memory(model: &'a Model, t_end: f64, settings: &SimSettings) -> Self {
+        let mut text = history_headers(model).join(",");
+        text.push('\n');
+        Self::new(model, t_end, settings, CsvOut::Memory(text))
+    }
+
+    /// Streams the CSV to `file` from a writer thread.
+    fn streaming(
+        model: &'a Model,
+        t_end: f64,
+        settings: &SimSettings,
+        mut file: StagedFile,
+    ) -> Self {
+        let ncols = history_headers(model).len();
+        let mut header = history_headers(model).join(",");
+        header.push('\n');
+        let (tx, rx) = sync_channel::<Vec<f64>>(8);
+        let writer = std::thread::spawn(move || -> Result<StagedFile> {
+            file.write_all(header.as_bytes())?;
+            let mut text = String::new();
+            for batch in rx {
+                text.clear();
+                push_csv_rows(&mut text, &batch, ncols);
+                file.write_all(text.as_bytes())?;
+            }
+            Ok(file)
+        });
+        Self::new(
+            model,
+            t_end,
+            settings,
+            CsvOut::Stream {
+                tx: Some(tx),
+                batch: Vec::with_capacity(ROWS_PER_BATCH * ncols),
+                writer: Some(writer),
+            },
+        )
+    }
+
+    /// The CSV text (in-memory sinks only).
+    pub fn csv_text(&self) -> Option<&str> {
+        match &self.csv {
+            CsvOut::Memory(t) => Some(t),
+            CsvOut::Stream { .. } => None,
+        }
+    }
+
+    /// Sends what is left and waits for the writer: the staged CSV, or why
+    /// it could not be written (streaming sinks only).
+    fn finish_stream(&mut self) -> Result<StagedFile> {
+        let CsvOut::Stream { tx, batch, writer } = &mut self.csv else {
+            bail!("the CSV is not streamed");
+        };
+        if let Some(tx) = tx.take() {
+            if !batch.is_empty() {
+                // A send fails only if the writer stopped; join tells why.
+                let _ = tx.send(std::mem::take(batch));
+            }
+        }
+        let writer = writer
+            .take()
+            .ok_or_else(|| anyhow!("the CSV writer is gone"))?;
+        writer
+            .join()
+            .map_err(|_| anyhow!("the CSV writer thread panicked"))?
+    }
+
+    /// The Figs. 4–7 style tyre-force figure (decimated series).
+    pub fn figure(&mut self, caption: &str, markers: Vec<Marker>) -> TimeFigure {
+        let series: Vec<(Vec<f64>, Vec<f64>)> = std::mem::take(&mut self.tyre_kn)
+            .into_iter()
+            .map(MinMaxDecimator::finish)
+            .collect();
+        tyre_force_figure(self.model, series, caption, markers)
+    }
+}
+
+impl SampleSink for HistorySink<'_> {
+    fn sample(&mut self, s: &Sample<'_>) -> Result<(), SinkError> {
+        for (a, d) in self.tyre_kn.iter_mut().enumerate() {
+            d.push(s.time, s.internals.tyre_force[a] * 1e-3);
+        }
+        self.row.clear();
+        push_history_row(&mut self.row, s);
+        match &mut self.csv {
+            CsvOut::Memory(text) => push_csv_rows(text, &self.row, self.ncols),
+            CsvOut::Stream { tx, batch, .. } => {
+                batch.extend_from_slice(&self.row);
+                if batch.len() >= ROWS_PER_BATCH * self.ncols {
+                    let full =
+                        std::mem::replace(batch, Vec::with_capacity(ROWS_PER_BATCH * self.ncols));
+                    let sent = tx.as_ref().is_some_and(|tx| tx.send(full).is_ok());
+                    if !sent {
+                        return Err("the CSV could not be written".into());
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The Figs. 4–7 style tyre-force figure from per-axle `(t [s], F [kN])`
+/// series: the front axle, then the others.
 pub fn tyre_force_figure(
     model: &Model,
-    r: &SimResult,
+    series: Vec<(Vec<f64>, Vec<f64>)>,
     caption: &str,
     markers: Vec<Marker>,
 ) -> TimeFigure {
-    let h = &r.histories;
-    let series = |i: usize| {
-        Series::new(
-            format!("{} axle", model.axles[i].name),
-            h.time.clone(),
-            h.tyre_force[i].iter().map(|f| f * 1e-3).collect(),
-        )
-    };
+    let mut series: Vec<Option<Series>> = series
+        .into_iter()
+        .enumerate()
+        .map(|(i, (t, f))| Some(Series::new(format!("{} axle", model.axles[i].name), t, f)))
+        .collect();
+    let mut take = |i: usize| series[i].take().expect("each axle once");
     let rest: Vec<usize> = (1..model.axles.len()).collect();
     TimeFigure {
         caption: caption.to_string(),
@@ -331,7 +503,7 @@ pub fn tyre_force_figure(
         panels: vec![
             TimePanel {
                 title: format!("Axle {}", model.axles[0].name),
-                series: vec![series(0)],
+                series: vec![take(0)],
             },
             TimePanel {
                 title: format!(
@@ -341,7 +513,7 @@ pub fn tyre_force_figure(
                         .collect::<Vec<_>>()
                         .join(", ")
                 ),
-                series: rest.iter().map(|&i| series(i)).collect(),
+                series: rest.iter().map(|&i| take(i)).collect(),
             },
         ],
         markers,
@@ -349,7 +521,7 @@ pub fn tyre_force_figure(
 }
 
 /// Summary lines: peaks, Reynolds, pressures, warnings.
-pub fn summary_text(model: &Model, r: &SimResult, s: &SimSettings) -> Result<String> {
+pub fn summary_text(model: &Model, r: &RunReport, s: &SimSettings) -> Result<String> {
     let mut t = Table::new([
         "axle",
         "peak tyre force [kN]",
@@ -393,64 +565,83 @@ pub fn summary_text(model: &Model, r: &SimResult, s: &SimSettings) -> Result<Str
         "integrator: {} steps accepted, {} rejected, {} rhs evaluations\n",
         r.summary.steps_accepted, r.summary.steps_rejected, r.summary.rhs_evaluations
     );
-    if !model.conductors.is_empty() {
-        out += "note: the conductor law is quasi-steady laminar; at wheel-hop frequency the Womersley number is 4-12, so it is itself an approximation (MODEL.md 3.5)\n";
-    }
     for w in r.warnings(model, s) {
         out += &format!("warning: {w}\n");
     }
     Ok(out)
 }
 
-/// Writes the CSV and SVG of a finished run as one set and prints the
-/// summary. A run that stopped early writes its history only as
-/// `STEM.partial.csv` (never under the complete names) and is an error.
-fn finish(
-    model: &Model,
-    r: &SimResult,
+/// One streamed run of `simulate` and where its files go.
+struct Streamed<'a> {
+    model: &'a Model,
     t_end: f64,
-    s: &SimSettings,
-    out: &std::path::Path,
-    stem: &str,
-    caption: &str,
-    markers: Vec<Marker>,
-) -> Result<()> {
-    let csv = hps_report::csv(&histories_table(model, r)?);
-    if let Some(t) = r.status.stopped_at() {
-        let partial = out.join(format!("{stem}.partial.csv"));
-        let mut set = io::OutputSet::files();
-        set.add(&partial, csv)?;
-        let kept = match set.commit() {
-            Ok(()) => format!(
-                "the history up to t = {t:.3} s is in {} ({} and {stem}_tyre_forces.svg were not written)",
-                partial.display(),
-                out.join(format!("{stem}.csv")).display()
-            ),
-            Err(e) => format!("the partial history could not be written either: {e:#}"),
+    settings: &'a SimSettings,
+    out: &'a std::path::Path,
+    stem: &'a str,
+    caption: &'a str,
+}
+
+impl Streamed<'_> {
+    /// Runs with the CSV streamed to a staged `STEM.csv`, then commits the
+    /// CSV and the SVG as one set and prints the summary. A run that stopped
+    /// early keeps its history only as `STEM.partial.csv` (never under the
+    /// complete names) and is an error; so is a CSV that could not be
+    /// written (nothing appears).
+    fn run<R: RoadProfile>(&self, inputs: &AxleInputs<R>, markers: Vec<Marker>) -> Result<()> {
+        let (model, s, out, stem) = (self.model, self.settings, self.out, self.stem);
+        let csv_path = out.join(format!("{stem}.csv"));
+        let svg_path = out.join(format!("{stem}_tyre_forces.svg"));
+        let staged = StagedFile::create(&csv_path).with_context(|| {
+            format!("--out {}: the run's files were not written", out.display())
+        })?;
+        let mut sink = HistorySink::streaming(model, self.t_end, s, staged);
+        let run = run_with_progress(model, inputs, self.t_end, s, &mut sink);
+        let staged = sink.finish_stream();
+        let (r, staged) = match (run, staged) {
+            (Ok(r), Ok(f)) => (r, f),
+            (_, Err(e)) => {
+                return Err(e.context(format!(
+                    "the history could not be written to {}; nothing was written",
+                    csv_path.display()
+                )))
+            }
+            (Err(e), Ok(_)) => return Err(e),
         };
-        // No peak table: its numbers would be those of a partial history.
-        outln!("{caption}");
-        for w in r.warnings(model, s) {
-            outln!("warning: {w}");
+        if let Some(t) = r.status.stopped_at() {
+            let partial = out.join(format!("{stem}.partial.csv"));
+            let mut set = io::OutputSet::files();
+            set.add_staged(&partial, staged)?;
+            let kept = match set.commit() {
+                Ok(()) => format!(
+                    "the history up to t = {t:.3} s is in {} ({} and {} were not written)",
+                    partial.display(),
+                    csv_path.display(),
+                    svg_path.display()
+                ),
+                Err(e) => format!("the partial history could not be written either: {e:#}"),
+            };
+            // No peak table: its numbers would be those of a partial history.
+            outln!("{}", self.caption);
+            for w in r.warnings(model, s) {
+                outln!("warning: {w}");
+            }
+            bail!(
+                "the simulation failed: it stopped at t = {t:.3} s of {:.3} s ({}); {kept}",
+                self.t_end,
+                r.status
+            );
         }
-        bail!(
-            "the simulation failed: it stopped at t = {t:.3} s of {t_end:.3} s ({}); {kept}",
-            r.status
-        );
+        let text = summary_text(model, &r, s)?;
+        let svg = hps_report::time_series_svg(&sink.figure(self.caption, markers))?;
+        let mut set = io::OutputSet::files();
+        set.add_staged(&csv_path, staged)?;
+        set.add(&svg_path, svg)?;
+        set.commit().with_context(|| {
+            format!("--out {}: the run's files were not written", out.display())
+        })?;
+        outln!("{}", self.caption);
+        crate::out::print(&text);
+        outln!("wrote {} and {}", csv_path.display(), svg_path.display());
+        Ok(())
     }
-    let text = summary_text(model, r, s)?;
-    let svg = hps_report::time_series_svg(&tyre_force_figure(model, r, caption, markers))?;
-    let (csv_path, svg_path) = (
-        out.join(format!("{stem}.csv")),
-        out.join(format!("{stem}_tyre_forces.svg")),
-    );
-    let mut set = io::OutputSet::files();
-    set.add(&csv_path, csv)?;
-    set.add(&svg_path, svg)?;
-    set.commit()
-        .with_context(|| format!("--out {}: the run's files were not written", out.display()))?;
-    outln!("{caption}");
-    crate::out::print(&text);
-    outln!("wrote {} and {}", csv_path.display(), svg_path.display());
-    Ok(())
 }

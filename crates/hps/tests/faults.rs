@@ -636,3 +636,59 @@ fn a_report_on_two_axles_plots_the_panels_that_exist() {
         assert!(out.join(&r).is_file(), "{r} is referenced but missing");
     }
 }
+
+/// `simulate road` streams its CSV into a temporary while it runs: a full
+/// disk in the middle of the stream, or a signal during it, leaves the
+/// earlier result as it was and no temporary behind.
+#[test]
+fn a_streamed_history_interrupted_leaves_the_earlier_result() {
+    let d = scratch("stream");
+    let out = d.join("road");
+    let road = |distance: &str| {
+        let mut c = bin();
+        c.args([
+            "simulate",
+            "road",
+            &fixture(),
+            "--speed-kmh",
+            "90",
+            "--distance-m",
+            distance,
+            "--out",
+            s(&out),
+        ]);
+        c
+    };
+    let o = road("200").output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let before = snapshot(&out);
+    assert_eq!(before.len(), 2);
+    // The disk fills 100 kB into a stream of about 75 MB.
+    let o = road("20000")
+        .env("HPS_TEST_FAULT", "disk-full-after=100000")
+        .output()
+        .unwrap();
+    assert_failed(&o, &["no space left", "nothing was written"]);
+    assert_eq!(snapshot(&out), before);
+    assert!(hidden(&out).is_empty(), "{:?}", hidden(&out));
+    // SIGTERM once the stream has started.
+    let mut c = road("20000")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let tmp = out.join(wait_for(&out, ".road.csv.hps-tmp.", &mut c));
+    let t0 = Instant::now();
+    while std::fs::metadata(&tmp).map_or(0, |m| m.len()) < 100_000 {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "the stream never grew"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    signal(&c, "-TERM");
+    let o = c.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(143), "{}", stderr(&o));
+    assert_eq!(snapshot(&out), before);
+    assert!(hidden(&out).is_empty(), "{:?}", hidden(&out));
+}

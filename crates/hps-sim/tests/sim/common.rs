@@ -26,6 +26,17 @@ pub fn model(d: Option<f64>) -> Model {
     Model::new(&v).unwrap()
 }
 
+/// A flat road under every axle (the speed, 50 km/h, does not matter).
+pub fn flat_road(m: &Model) -> AxleInputs<hps_road::Flat> {
+    AxleInputs::new(
+        hps_road::Flat,
+        Speed::from_kmh(50.0).unwrap(),
+        m.axles.iter().map(|a| a.x).collect(),
+        0.0,
+    )
+    .unwrap()
+}
+
 /// The paper's bump run (MODEL.md §3.9: H = 0.1 m, L_b = 1 m, 5 km/h, front
 /// axle at the bump after 0.5 s, 4 s of settling after the rear axle).
 pub fn paper_bump(model: &Model, settings: &SimSettings) -> SimResult {

@@ -8,17 +8,7 @@ use hps_road::{
 };
 use hps_sim::{bump_protocol, simulate, Event, RunStatus, SimError, SimSettings};
 
-use crate::common::{model, paper};
-
-fn flat_road(m: &Model) -> AxleInputs<Flat> {
-    AxleInputs::new(
-        Flat,
-        Speed::from_kmh(50.0).unwrap(),
-        m.axles.iter().map(|a| a.x).collect(),
-        0.0,
-    )
-    .unwrap()
-}
+use crate::common::{flat_road, model, paper};
 
 #[test]
 fn bad_road_input_is_a_clear_error() {

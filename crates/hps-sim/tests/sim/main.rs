@@ -11,3 +11,4 @@ mod equilibrium;
 mod errors;
 mod frequency_response;
 mod random_road;
+mod sampling;
