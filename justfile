@@ -1,8 +1,8 @@
 # Convenience wrappers over cargo; every recipe is a plain cargo command.
 
-# The test suite (the README's test command).
+# The test suite (the README's test command: installs Chromium if missing).
 test:
-    cargo test --workspace
+    .ci/test
 
 # Style checks as CI runs them.
 lint:

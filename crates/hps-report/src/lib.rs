@@ -36,7 +36,9 @@ pub use axis::{Axis, Scale};
 pub use bode::{bode_svg, BodeCurve, BodeFigure};
 pub use decimate::{MinMaxDecimator, TIME_FIGURE_COLUMNS};
 pub use error::{ReportError, Result};
-pub use html::{escape, referenced_files, render_html, Block, Page, Section};
+pub use html::{
+    display_header, escape, referenced_files, render_html, Block, KeyFact, Page, Section,
+};
 pub use panel::{panel_svg, Panel, PanelFigure};
 pub use series::{Mark, Series};
 pub use style::{series_color, PALETTE};

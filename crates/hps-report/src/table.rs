@@ -37,6 +37,9 @@ impl From<String> for Cell {
 pub struct Table {
     headers: Vec<String>,
     rows: Vec<Vec<Cell>>,
+    /// Columns whose cells are marked on the HTML page where `|value|`
+    /// exceeds the threshold (in the column's unit); CSV and text ignore it.
+    highlights: Vec<(usize, f64)>,
 }
 
 impl Table {
@@ -66,7 +69,28 @@ impl Table {
         Ok(Table {
             headers,
             rows: Vec::new(),
+            highlights: Vec::new(),
         })
+    }
+
+    /// Marks, on the HTML page, the cells of `column` whose magnitude exceeds
+    /// `threshold` (the column's unit), e.g. a difference to the paper.
+    pub fn highlight(&mut self, column: &str, threshold: f64) -> Result<()> {
+        let c = self
+            .headers
+            .iter()
+            .position(|h| h == column)
+            .ok_or_else(|| ReportError::BadHeader {
+                header: column.to_string(),
+                reason: "no such column to highlight",
+            })?;
+        self.highlights.push((c, threshold));
+        Ok(())
+    }
+
+    /// `(column, threshold)` of every highlight.
+    pub fn highlights(&self) -> &[(usize, f64)] {
+        &self.highlights
     }
 
     /// Appends a row; it must have one cell per column.

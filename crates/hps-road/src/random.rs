@@ -303,7 +303,12 @@ impl RoadProfile for RandomRoad {
             return (f64::NAN, f64::NAN);
         }
         let d = self.spec.length;
-        let mut p = x.rem_euclid(2.0 * d);
+        // rem_euclid returns x itself on [0, 2D) (the common case): skip it.
+        let mut p = if (0.0..2.0 * d).contains(&x) {
+            x
+        } else {
+            x.rem_euclid(2.0 * d)
+        };
         let mut sign = 1.0;
         if p >= d {
             p -= d;

@@ -10,6 +10,7 @@ mod optimise_cmd;
 mod out;
 mod report_beyond;
 mod report_cmd;
+mod report_summary;
 mod simulate_cmd;
 mod tables_cmd;
 

@@ -56,6 +56,11 @@ impl Files {
     }
 }
 
+/// Differences from the paper's Table 2 beyond this are highlighted, kN.
+const TABLE2_HIGHLIGHT_KN: f64 = 5.0;
+/// Differences from the paper's Table 3 beyond this are highlighted, percentage points.
+const TABLE3_HIGHLIGHT_PERCENT: f64 = 2.0;
+
 #[derive(Serialize)]
 struct StudyJson<'a> {
     tool: String,
@@ -352,7 +357,10 @@ pub fn build(
                 road.class, road.band_cycles_per_m[0], road.band_cycles_per_m[1], road.speed_kmh
             )),
             Block::Note(CALIBRATION_NOTE.into()),
-            Block::Table { table: params, caption: "Parameters with their sources".into(), csv: params_csv, sig_digits: 6 },
+            Block::Paragraph(
+                "Every parameter, with its value and source, is in the last section (collapsed) and in tables/parameters.csv."
+                    .into(),
+            ),
         ],
     });
 
@@ -409,7 +417,7 @@ pub fn build(
                 if connected { " Connected units have equal static pressure (checked)." } else { "" }
             )),
             Block::Table { table: eq, caption: "Static equilibrium per unit".into(), csv: eq_csv, sig_digits: 5 },
-            Block::Table { table: modal, caption: "Modes under the stochastic valve linearisation".into(), csv: modal_csv, sig_digits: 4 },
+            Block::Table { table: modal.clone(), caption: "Modes under the stochastic valve linearisation".into(), csv: modal_csv, sig_digits: 4 },
             Block::Paragraph(
                 "Off-design statics (beyond the paper): a 50 mm kerb under the intermediate axle, gas charges fixed at \
                  the design point. The conductor equalises the tandem exactly (LSC = 1); the unconnected tandem is \
@@ -506,6 +514,7 @@ pub fn build(
 
     // (d) Figs. 4–7: bump histories.
     let settings = SimSettings::default();
+    let mut bump_figs: Vec<(Option<f64>, String)> = Vec::new();
     let mut bump_blocks = vec![Block::Paragraph(
         "The nonlinear model over a 100 mm x 1 m 1-cos bump at 5 km/h; the front axle reaches it at 0.5 s.".into(),
     )];
@@ -535,6 +544,13 @@ pub fn build(
             &format!("bump/bump_{stem}.svg"),
             hps_report::time_series_svg(&fig)?,
         );
+        bump_figs.push((
+            match d {
+                Design::ConductorDiameter(m) => Some(m * 1e3),
+                Design::Unconnected => None,
+            },
+            src.clone(),
+        ));
         files.add(
             &format!("bump/bump_{stem}.csv"),
             sink.csv_text().expect("an in-memory sink").to_string(),
@@ -555,7 +571,8 @@ pub fn build(
 
     // (e) Tables 2 and 3.
     let t2 = table2(&base, &designs, &BumpSettings::default())?;
-    let t2_table = table2_table(&t2)?;
+    let mut t2_table = table2_table(&t2)?;
+    t2_table.highlight("difference_kn", TABLE2_HIGHLIGHT_KN)?;
     let t2_csv = files.csv("tables/table2.csv", &t2_table);
     let t3 = if grouped {
         let t3_settings = Table3Settings {
@@ -572,7 +589,11 @@ pub fn build(
         csv: t2_csv,
         sig_digits: 4,
     }];
-    table_blocks.push(if connected {
+    let paper_values = t2
+        .rows
+        .iter()
+        .any(|r| r.axles.iter().any(|a| a.paper_kn.is_some()));
+    table_blocks.push(if connected && paper_values {
         Block::Paragraph(format!(
                 "RMS difference from the paper's Table 2: {:.2} kN. The findings hold: unconnected, the intermediate axle peaks far above the rear; \
                  with d = 20 or 30 mm both peak almost equally; the front is unaffected by d. At d = 10 mm the paper's rear axle peaks above the \
@@ -586,11 +607,12 @@ pub fn build(
         ))
     });
     if let Some(t3) = &t3 {
-        let t3_table = table3_table(t3)?;
+        let mut t3_table = table3_table(t3)?;
+        t3_table.highlight("spectral_minus_paper_percent", TABLE3_HIGHLIGHT_PERCENT)?;
         let t3_csv = files.csv("tables/table3.csv", &t3_table);
         let (rms_s, rms_t) = table3_rms(t3);
         table_blocks.push(Block::Table { table: t3_table, caption: "Table 3: tandem DLSC, % (spectral under the stochastic linearisation; time domain: nonlinear model on a seeded road)".into(), csv: t3_csv, sig_digits: 4 });
-        if connected {
+        if connected && paper_values {
             table_blocks.push(Block::Paragraph(format!(
                 "RMS difference from the paper's Table 3: spectral {:.2}{} percentage points. The trends hold (DLSC rises with speed, and with d at high \
                  speed, 30 mm worst), but at d = 20-30 mm from 70 km/h our DLSC is 2-3 times the paper's, and d = 10 mm is slightly worse than \
@@ -600,7 +622,7 @@ pub fn build(
             )));
         }
     }
-    if connected {
+    if connected && paper_values {
         table_blocks.push(Block::Note("The laminar conductor law is exceeded (Re > 2300) at d = 10 mm on the bump and at d = 20-30 mm on the road from 70 km/h; at wheel-hop frequency the Womersley number is 4-12, so the quasi-steady law is itself an approximation.".into()));
     }
     sections.push(Section {
@@ -827,52 +849,54 @@ pub fn build(
         None
     };
 
-    // (i) Verdict.
-    let law_bullet = match &beyond {
-        Some(b) => {
-            let top = crate::report_beyond::top_speed_dlsc;
-            let paper_t3 = t3.as_ref().expect("grouped vehicles have Table 3");
-            format!(
-                "These numbers use the paper's conductor law, which does not hold where the trade-off is decided (section g2). \
-                 With all-regime and unsteady friction the dynamic penalty of large diameters shrinks (d = 30 mm at the highest speed: \
-                 {:.1} % instead of {:.1} %; the paper: 9.9 %), and the equal-weight optimum becomes {:.1} mm with no Reynolds \
-                 constraint. Design with the full law.",
-                top(&b.table3, "d = 30 mm"),
-                top(paper_t3, "d = 30 mm"),
-                b.weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3
-            )
-        }
-        None => "Before trusting large-diameter results at speed, heed the laminar-flow warnings, and include the line inertance: it is not negligible at wheel-hop frequency.".into(),
-    };
-    if let Some((weighted, front, schedule, chosen_mm)) = &sized {
-        let chosen_mm = *chosen_mm;
-        sections.push(Section {
-            id: "verdict".into(),
-            title: "(i) Verdict".into(),
-            blocks: vec![Block::List(vec![
-                "A conductor between the tandem units equalises static load exactly (kerb LSC = 1) and evens out slow, bump-type loads: at d = 20-30 mm both tandem axles peak at about 56 kN instead of 76 and 63 kN unconnected.".into(),
-                "The same conductor lets the tandem's anti-phase wheel hop push oil through it instead of through the damper valves: that mode's damping falls from about 0.3 at 10 mm to 0.01 at 30 mm, and the dynamic load sharing at speed gets worse as d grows. With these parameters no fixed conductor beats the unconnected truck dynamically.".into(),
-                format!(
-                    "For a fixed conductor the designer's choice is about {chosen_mm:.0} mm: the smallest diameter above the Reynolds gap (Re <= 2300 on the bump holds below about 8 mm and above about 19 mm), with the bump peaks equal within {:.1} %. The paper's 10 mm shares the bump loads poorly ({:.0} % imbalance) and breaks the laminar limit.",
-                    weighted.measures.static_measure * 100.0,
-                    front.paper_designs.iter().find(|m| m.label == "d = 10 mm").map_or(f64::NAN, |m| m.static_measure * 100.0)
-                ),
-                format!(
-                    "The paper's closing suggestion pays: a valve that opens fully on the bump and closes to {:.0} mm at 60-90 km/h lowers the mean DLSC from {:.2} % (best fixed diameter) to {:.2} %, with the static sharing of the open valve.",
-                    schedule.rows.first().map_or(f64::NAN, |r| r.diameter_m * 1e3),
-                    schedule.best_fixed_mean_dlsc_percent,
-                    schedule.mean_dlsc_percent
-                ),
-                law_bullet,
-            ])],
-        });
-    } else {
-        sections.push(Section {
-            id: "verdict".into(),
-            title: "(i) Verdict".into(),
-            blocks: omitted.iter().map(|o| Block::Note(o.clone())).collect(),
-        });
-    }
+    // The answer, first; the parameters, last.
+    let group = base
+        .groups
+        .first()
+        .map(|g| (g.name.as_str(), g.axles.as_slice()));
+    let summary = crate::report_summary::summary_section(&crate::report_summary::SummaryInputs {
+        group,
+        t2: &t2,
+        t3: t3.as_ref(),
+        modal: &modal,
+        kerb_lsc: statics
+            .iter()
+            .map(|s| (s.design.clone(), s.tandem_lsc.clone()))
+            .collect(),
+        sizing: sized.as_ref().map(|(w, f, s, _)| (w, f, s)),
+        full: beyond.as_ref(),
+        fig3: files
+            .0
+            .contains_key("frf/fig3.svg")
+            .then(|| "frf/fig3.svg".to_string()),
+        pareto: files
+            .0
+            .contains_key("optimise/pareto.svg")
+            .then(|| "optimise/pareto.svg".to_string()),
+        pareto_full: files
+            .0
+            .contains_key("optimise/pareto_full_law.svg")
+            .then(|| "optimise/pareto_full_law.svg".to_string()),
+        bumps: bump_figs,
+        omitted: &omitted,
+    });
+    sections.insert(0, summary);
+    sections.push(Section {
+        id: "parameters".into(),
+        title: "Parameters and their sources".into(),
+        blocks: vec![Block::Details {
+            summary: format!(
+                "{} vehicle-file fields with their values and sources (click to open)",
+                params.rows().len()
+            ),
+            blocks: vec![Block::Table {
+                table: params,
+                caption: "Parameters with their sources".into(),
+                csv: params_csv,
+                sig_digits: 6,
+            }],
+        }],
+    });
 
     let page = Page {
         title: format!("hps study: {}", base.name),

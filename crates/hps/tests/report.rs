@@ -9,8 +9,11 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// `hps report VEHICLE --out OUT`, run from the repository's root as the
+/// README does (so a relative vehicle path reads as in the committed page).
 fn report(out: &Path, vehicle: &Path) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_hps"))
+        .current_dir(root())
         .args([
             "report",
             vehicle.to_str().unwrap(),
@@ -35,16 +38,27 @@ fn read_csv(p: &Path) -> Vec<Vec<String>> {
         .collect()
 }
 
-/// Compares two CSV tables cell by cell: text exactly, numbers to `rel`.
+/// Compares two CSV tables cell by cell: text exactly, numbers to `rel` of
+/// the largest magnitude in their column (so a history's zero crossings are
+/// judged on the history's scale).
 fn assert_tables_agree(committed: &Path, fresh: &Path, rel: f64) {
     let (a, b) = (read_csv(committed), read_csv(fresh));
     assert_eq!(a.len(), b.len(), "{}: row count", committed.display());
     assert_eq!(a[0], b[0], "{}: header", committed.display());
+    let scale: Vec<f64> = (0..a[0].len())
+        .map(|j| {
+            a.iter()
+                .skip(1)
+                .filter_map(|r| r.get(j)?.parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+                .fold(0.0, |m: f64, v| m.max(v.abs()))
+        })
+        .collect();
     for (ra, rb) in a.iter().zip(&b).skip(1) {
-        for (h, (x, y)) in a[0].iter().zip(ra.iter().zip(rb)) {
+        for (j, (h, (x, y))) in a[0].iter().zip(ra.iter().zip(rb)).enumerate() {
             match (x.parse::<f64>(), y.parse::<f64>()) {
-                (Ok(u), Ok(v)) => assert!(
-                    (u - v).abs() <= rel * u.abs().max(v.abs()).max(1e-12),
+                (Ok(u), Ok(v)) if u.is_finite() || v.is_finite() => assert!(
+                    (u - v).abs() <= rel * scale[j].max(1e-300),
                     "{}: {h} committed {u}, computed {v}",
                     committed.display()
                 ),
@@ -54,9 +68,76 @@ fn assert_tables_agree(committed: &Path, fresh: &Path, rel: f64) {
     }
 }
 
+/// Splits text into non-numeric runs and numbers (`-?digits[.digits][e±digits]`).
+fn tokens(text: &str) -> Vec<Result<f64, String>> {
+    let b = text.as_bytes();
+    let mut out = Vec::new();
+    let (mut i, mut lit) = (0, String::new());
+    while i < b.len() {
+        let starts =
+            b[i].is_ascii_digit() || (b[i] == b'-' && i + 1 < b.len() && b[i + 1].is_ascii_digit());
+        if !starts {
+            let ch = text[i..].chars().next().unwrap();
+            lit.push(ch);
+            i += ch.len_utf8();
+            continue;
+        }
+        let mut j = i + 1;
+        while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.') {
+            j += 1;
+        }
+        if j + 1 < b.len() && (b[j] == b'e' || b[j] == b'E') {
+            let k = j + 1 + usize::from(b[j + 1] == b'-' || b[j + 1] == b'+');
+            if k < b.len() && b[k].is_ascii_digit() {
+                j = k;
+                while j < b.len() && b[j].is_ascii_digit() {
+                    j += 1;
+                }
+            }
+        }
+        match text[i..j].parse::<f64>() {
+            Ok(v) => {
+                if !lit.is_empty() {
+                    out.push(Err(std::mem::take(&mut lit)));
+                }
+                out.push(Ok(v));
+            }
+            Err(_) => lit.push_str(&text[i..j]),
+        }
+        i = j;
+    }
+    if !lit.is_empty() {
+        out.push(Err(lit));
+    }
+    out
+}
+
+/// Compares two text files (HTML, SVG, JSON) token by token: text exactly
+/// (the tool version masked), numbers within `tol(committed, computed)`.
+fn assert_text_agrees(committed: &Path, fresh: &Path, tol: impl Fn(f64, f64) -> bool) {
+    let version = format!("hps {}", env!("CARGO_PKG_VERSION"));
+    let read = |p: &Path| {
+        std::fs::read_to_string(p)
+            .unwrap_or_else(|_| panic!("{} missing", p.display()))
+            .replace(&version, "hps VERSION")
+    };
+    let (a, b) = (tokens(&read(committed)), tokens(&read(fresh)));
+    assert_eq!(a.len(), b.len(), "{}: token count", committed.display());
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        match (x, y) {
+            (Ok(u), Ok(v)) => assert!(
+                tol(*u, *v),
+                "{}: number {k}: committed {u}, computed {v}",
+                committed.display()
+            ),
+            _ => assert_eq!(x, y, "{}: token {k}", committed.display()),
+        }
+    }
+}
+
 #[test]
 fn report_is_complete_repeatable_and_matches_the_committed_one() {
-    let fixture = root().join("fixtures/saglam2016.json");
+    let fixture = PathBuf::from("fixtures/saglam2016.json");
     let (a, b) = (tmp("a"), tmp("b"));
     for out in [&a, &b] {
         let o = report(out, &fixture);
@@ -73,7 +154,17 @@ fn report_is_complete_repeatable_and_matches_the_committed_one() {
         );
     }
     for section in [
-        "(a)", "(b)", "(c)", "(d)", "(e)", "(f)", "(g)", "(g2)", "(h)", "(i)",
+        "The answer",
+        "(a)",
+        "(b)",
+        "(c)",
+        "(d)",
+        "(e)",
+        "(f)",
+        "(g)",
+        "(g2)",
+        "(h)",
+        "Parameters and their sources",
     ] {
         assert!(html.contains(section), "section {section} missing");
     }
@@ -95,32 +186,57 @@ fn report_is_complete_repeatable_and_matches_the_committed_one() {
         }
     }
     assert!(checked >= 10);
-    // The committed report cannot go stale silently. Spectral and linear
-    // results are deterministic to rounding (1e-9); the nonlinear runs go
-    // through an adaptive integrator at rtol 1e-7, whose step sequence can
-    // differ in the last bits between CPUs (1e-5).
+    // The committed report cannot go stale silently: every file it has is
+    // generated, and every generated file is committed, with the same
+    // content. Spectral and linear results are deterministic to rounding
+    // (1e-9); the nonlinear runs go through an adaptive integrator at rtol
+    // 1e-7, whose step sequence can differ in the last bits between CPUs
+    // (1e-5); the optimiser stops within its own tolerances (1 µm of
+    // diameter, 1e-7 of the objective) on measures that contain the bump
+    // run (1e-4). Figures and the page: numbers as drawn or printed (to 4
+    // significant digits, 1e-3; SVG coordinates within a pixel).
     let committed = root().join("reports/saglam2016");
-    for (t, rel) in [
-        ("tables/modes.csv", 1e-9),
-        ("tables/equilibrium.csv", 1e-9),
-        ("tables/kerb_statics.csv", 1e-9),
-        ("tables/table2.csv", 1e-5),
-        ("tables/table3.csv", 1e-5),
-        ("tables/table3_inertance_spectral.csv", 1e-9),
-        // The optimiser stops within its own tolerances (1 µm of diameter,
-        // 1e-7 of the objective), on measures that contain the bump run.
-        ("tables/pareto.csv", 1e-4),
-        ("tables/schedule.csv", 1e-4),
-        ("tables/paper_designs_measures.csv", 1e-5),
-        // The conductor beyond the paper's law (section g2): nonlinear runs
-        // and the optimiser as above.
-        ("tables/table2_conductor_laws.csv", 1e-5),
-        ("tables/table3_conductor_laws.csv", 1e-5),
-        ("tables/validity_map.csv", 1e-5),
-        ("tables/pareto_full_law.csv", 1e-4),
-        ("tables/schedule_full_law.csv", 1e-4),
-    ] {
-        assert_tables_agree(&committed.join(t), &a.join(t), rel);
+    let rel = |p: &Path| -> Vec<PathBuf> {
+        let mut v: Vec<PathBuf> = walk(p)
+            .into_iter()
+            .map(|f| f.strip_prefix(p).unwrap().to_path_buf())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(rel(&committed), rel(&a), "the committed report's files");
+    let strict = [
+        "tables/modes.csv",
+        "tables/equilibrium.csv",
+        "tables/kerb_statics.csv",
+        "tables/table3_inertance_spectral.csv",
+    ];
+    let optimiser = ["pareto", "schedule"];
+    for f in rel(&committed) {
+        let (c, g) = (committed.join(&f), a.join(&f));
+        let name = f.to_string_lossy().to_string();
+        match f.extension().and_then(|e| e.to_str()) {
+            Some("csv") => {
+                let tol = if strict.contains(&name.as_str()) || name.starts_with("frf/") {
+                    1e-9
+                } else if optimiser.iter().any(|o| name.contains(o)) {
+                    1e-4
+                } else {
+                    1e-5
+                };
+                assert_tables_agree(&c, &g, tol);
+            }
+            Some("json") => assert_text_agrees(&c, &g, |u, v| {
+                (u - v).abs() <= 1e-4 * u.abs().max(v.abs()) + 1e-9
+            }),
+            Some("svg") => assert_text_agrees(&c, &g, |u, v| {
+                (u - v).abs() <= 1.0 + 1e-3 * u.abs().max(v.abs())
+            }),
+            Some("html") => assert_text_agrees(&c, &g, |u, v| {
+                (u - v).abs() <= 1e-3 * u.abs().max(v.abs()) + 1e-9
+            }),
+            other => panic!("{name}: unexpected kind of file {other:?}"),
+        }
     }
 }
 

@@ -1,0 +1,392 @@
+//! The report's first section: the answer (which conductor, and why), its
+//! key numbers and the figures that carry the argument. Every number and
+//! every comparison is read from the computed study, so the text holds for
+//! any vehicle, not only the paper's.
+
+use hps_report::{Block, Cell, KeyFact, Section, Table};
+use hps_study::{Schedule, SizingFront, SizingMeasures, Table2, Table3, WeightedOptimum};
+
+use crate::report_beyond::{top_speed_dlsc, BeyondJson};
+
+/// Reynolds number above which the laminar law fails (MODEL.md §3.5).
+const LAMINAR_LIMIT: f64 = hps_model::conductor::LAMINAR_REYNOLDS_LIMIT;
+/// Womersley number above which the quasi-steady law misses frequency-dependent friction.
+const QUASI_STEADY_LIMIT: f64 = hps_model::conductor::QUASI_STEADY_WOMERSLEY_LIMIT;
+
+/// What the summary reads.
+pub struct SummaryInputs<'a> {
+    /// The first axle group's name and axle names (the measures are its).
+    pub group: Option<(&'a str, &'a [String])>,
+    pub t2: &'a Table2,
+    pub t3: Option<&'a Table3>,
+    /// The modal table of section (b): design, mode, …, damping_ratio.
+    pub modal: &'a Table,
+    /// Kerb LSC per design (section b).
+    pub kerb_lsc: Vec<(String, Vec<f64>)>,
+    /// The sizing under the paper's law (section h).
+    pub sizing: Option<(&'a WeightedOptimum, &'a SizingFront, &'a Schedule)>,
+    /// The full conductor law (section g2).
+    pub full: Option<&'a BeyondJson>,
+    /// Figures the page has: Fig. 3, the Pareto fronts, the bump per design
+    /// `(diameter in mm or None for unconnected, src)`.
+    pub fig3: Option<String>,
+    pub pareto: Option<String>,
+    pub pareto_full: Option<String>,
+    pub bumps: Vec<(Option<f64>, String)>,
+    /// Notes on what the report left out.
+    pub omitted: &'a [String],
+}
+
+fn unconnected(front: &SizingFront) -> Option<&SizingMeasures> {
+    front.paper_designs.iter().find(|m| m.diameter_m.is_none())
+}
+
+/// The group's peak tyre forces of a bump run, kN.
+fn group_peaks_kn(m: &SizingMeasures, axles: &[usize]) -> Vec<f64> {
+    m.bump
+        .as_ref()
+        .map(|b| {
+            axles
+                .iter()
+                .map(|&i| b.peak_tyre_force_n[i] * 1e-3)
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+fn max(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::NAN, f64::max)
+}
+
+/// The least damping ratio of the anti-phase hop modes of `design`.
+fn anti_phase_damping(modal: &Table, design: &str) -> Option<f64> {
+    let col = |name: &str| modal.headers().iter().position(|h| h == name);
+    let (d, m, z) = (col("design")?, col("mode")?, col("damping_ratio")?);
+    modal
+        .rows()
+        .iter()
+        .filter(|r| matches!(&r[d], Cell::Text(t) if t == design))
+        .filter(|r| matches!(&r[m], Cell::Text(t) if t.contains("anti-phase")))
+        .filter_map(|r| match r[z] {
+            Cell::Num(v) => Some(v),
+            Cell::Text(_) => None,
+        })
+        .reduce(f64::min)
+}
+
+/// Diameter intervals, mm, where every bump constraint holds, from
+/// `(diameter in mm, largest constraint violation)` of the start grid.
+fn feasible_intervals(grid: impl IntoIterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
+    let mut pts: Vec<(f64, bool)> = grid.into_iter().map(|(d, v)| (d, v <= 1e-9)).collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut open: Option<(f64, f64)> = None;
+    for (d, ok) in pts {
+        match (ok, open.as_mut()) {
+            (true, Some(iv)) => iv.1 = d,
+            (true, None) => open = Some((d, d)),
+            (false, Some(_)) => out.extend(open.take()),
+            (false, None) => {}
+        }
+    }
+    out.extend(open);
+    out
+}
+
+/// The summary section (id `summary`).
+pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
+    let mut blocks = Vec::new();
+    let (Some((weighted, front, schedule)), Some((group, group_axles))) = (inp.sizing, inp.group)
+    else {
+        blocks.push(Block::Paragraph(
+            "No conductor sizing for this vehicle: the sections below give what could be computed."
+                .into(),
+        ));
+        blocks.extend(inp.omitted.iter().map(|o| Block::Note(o.clone())));
+        return Section {
+            id: "summary".into(),
+            title: "The answer".into(),
+            blocks,
+        };
+    };
+    let axles: Vec<usize> = group_axles
+        .iter()
+        .filter_map(|a| inp.t2.rows.first()?.axles.iter().position(|x| &x.name == a))
+        .collect();
+    // The recommendation: the full law's equal-weight optimum when computed.
+    let (rec, rec_front, law) = match inp.full {
+        Some(b) => (&b.weighted, &b.front, "all-regime, unsteady conductor law"),
+        None => (
+            weighted,
+            front,
+            "the paper's laminar, quasi-steady conductor law",
+        ),
+    };
+    let m = &rec.measures;
+    let d_rec = m.diameter_m.unwrap_or(f64::NAN) * 1e3;
+    let unc = unconnected(rec_front);
+    let top = m.speeds_kmh.last().copied().unwrap_or(f64::NAN);
+    let dlsc = m.dlsc_percent.last().copied().unwrap_or(f64::NAN);
+    let dlsc_u = unc.and_then(|u| u.dlsc_percent.last().copied());
+    let s_u = unc.map(|u| u.static_measure * 100.0);
+    let peak = max(&group_peaks_kn(m, &axles));
+    let peak_u = unc.map(|u| max(&group_peaks_kn(u, &axles)));
+    let fmt_opt = |v: Option<f64>, digits: usize| {
+        v.filter(|x| x.is_finite())
+            .map_or("n/a".to_string(), |x| format!("{x:.digits$}"))
+    };
+    blocks.push(Block::Paragraph(format!(
+        "Recommended: a conductor of d = {d_rec:.1} mm between the {group} units (the equal-weight optimum of static \
+         against dynamic load sharing, with the {law}). On the 5 km/h bump it keeps the {group} axles' peak tyre forces \
+         within {:.2} % of each other (unconnected: {} %); on the ISO 8608 class-A road at {top:.0} km/h its DLSC is \
+         {dlsc:.2} % (unconnected: {} %).",
+        m.static_measure * 100.0,
+        fmt_opt(s_u, 1),
+        fmt_opt(dlsc_u, 2),
+    )));
+    // Validity of the paper's law where the trade-off is decided.
+    let validity = inp.full.map(|b| {
+        let re = b
+            .validity_map
+            .iter()
+            .map(|c| c.max_reynolds)
+            .fold(0.0, f64::max);
+        let alpha = b
+            .validity_map
+            .iter()
+            .map(|c| c.womersley_flow)
+            .fold(0.0, f64::max);
+        (re, alpha)
+    });
+    let mut facts = vec![
+        KeyFact {
+            label: "Recommended conductor".into(),
+            value: format!("{d_rec:.1} mm"),
+            detail: if inp.full.is_some() {
+                format!(
+                    "with the full conductor law; the paper's law gives {:.1} mm",
+                    weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3
+                )
+            } else {
+                "with the paper's conductor law".into()
+            },
+        },
+        KeyFact {
+            label: format!("Bump peak imbalance, {group}"),
+            value: format!("{:.2} %", m.static_measure * 100.0),
+            detail: format!("unconnected: {} %", fmt_opt(s_u, 1)),
+        },
+        KeyFact {
+            label: format!("DLSC at {top:.0} km/h, {group}"),
+            value: format!("{dlsc:.2} %"),
+            detail: format!("unconnected: {} %", fmt_opt(dlsc_u, 2)),
+        },
+        KeyFact {
+            label: format!("Peak {group} tyre force on the bump"),
+            value: format!("{peak:.1} kN"),
+            detail: format!("unconnected: {} kN", fmt_opt(peak_u, 1)),
+        },
+    ];
+    if let Some((re, alpha)) = validity {
+        let holds = re <= LAMINAR_LIMIT && alpha <= QUASI_STEADY_LIMIT;
+        facts.push(KeyFact {
+            label: "The paper's conductor law on the road".into(),
+            value: if holds { "holds" } else { "does not hold" }.into(),
+            detail: format!(
+                "Reynolds number up to {re:.0} (laminar limit {LAMINAR_LIMIT:.0}), Womersley number up to {alpha:.1} \
+                 (quasi-steady limit {QUASI_STEADY_LIMIT:.0}); section (g2)"
+            ),
+        });
+    }
+    blocks.push(Block::KeyFacts(facts));
+
+    // The figures that carry the argument.
+    let nearest_bump = inp
+        .bumps
+        .iter()
+        .filter_map(|(d, src)| d.map(|d| ((d - d_rec).abs(), d, src)))
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    let mut figs = Vec::new();
+    if let Some(src) = &inp.fig3 {
+        figs.push((
+            src.clone(),
+            "Fig. 3: tyre force per road displacement, unconnected and d = 10, 20, 30 mm"
+                .to_string(),
+        ));
+    }
+    if let Some(src) = if inp.full.is_some() {
+        &inp.pareto_full
+    } else {
+        &inp.pareto
+    } {
+        figs.push((
+            src.clone(),
+            format!("The trade-off: static against dynamic load sharing ({law})"),
+        ));
+    }
+    if let Some((_, d, src)) = nearest_bump {
+        figs.push((
+            src.clone(),
+            format!("Tyre forces over the 5 km/h bump, d = {d:.0} mm"),
+        ));
+    }
+    blocks.push(Block::FigureRow(figs));
+
+    // Why, from the computed results.
+    let mut why = Vec::new();
+    let kerb_connected: Vec<f64> = inp
+        .kerb_lsc
+        .iter()
+        .filter(|(d, _)| d != "unconnected")
+        .flat_map(|(_, l)| l.iter().map(|x| (x - 1.0).abs()))
+        .collect();
+    let t2_row = |label: &str| inp.t2.rows.iter().find(|r| r.design == label);
+    let peaks_of = |label: &str| {
+        t2_row(label).map(|r| {
+            axles
+                .iter()
+                .map(|&i| format!("{:.1}", r.axles[i].peak_kn))
+                .collect::<Vec<_>>()
+                .join(" and ")
+        })
+    };
+    if let (Some(big), Some(unc_peaks)) = (
+        inp.t2
+            .rows
+            .iter()
+            .filter(|r| r.conductor_diameter_mm.is_some())
+            .max_by(|a, b| {
+                a.conductor_diameter_mm
+                    .unwrap_or(0.0)
+                    .total_cmp(&b.conductor_diameter_mm.unwrap_or(0.0))
+            }),
+        peaks_of("unconnected"),
+    ) {
+        why.push(format!(
+            "Static sharing: a conductor equalises the {group}'s static loads (kerb load-sharing coefficient within {:.1e} \
+             of 1 for every connected design) and evens out slow loads: over the bump the {group} axles peak at {} kN with \
+             {} against {unc_peaks} kN unconnected.",
+            max(&kerb_connected),
+            peaks_of(&big.design).unwrap_or_default(),
+            big.design
+        ));
+    }
+    if let Some(t3) = inp.t3 {
+        let mut designs: Vec<(Option<f64>, String)> = inp
+            .t2
+            .rows
+            .iter()
+            .map(|r| (r.conductor_diameter_mm, r.design.clone()))
+            .collect();
+        designs.sort_by(|a, b| a.0.unwrap_or(-1.0).total_cmp(&b.0.unwrap_or(-1.0)));
+        let damping: Vec<String> = designs
+            .iter()
+            .filter_map(|(_, d)| anti_phase_damping(inp.modal, d).map(|z| format!("{d}: {z:.3}")))
+            .collect();
+        let dl: Vec<String> = designs
+            .iter()
+            .map(|(_, d)| format!("{d}: {:.2} %", top_speed_dlsc(t3, d)))
+            .collect();
+        let unc_top = top_speed_dlsc(t3, "unconnected");
+        let beats = designs
+            .iter()
+            .filter(|(d, l)| d.is_some() && top_speed_dlsc(t3, l) < unc_top)
+            .count();
+        why.push(format!(
+            "Dynamic sharing: the conductor lets the anti-phase wheel hop push oil through the line instead of the damper \
+             valves, so that mode's damping ratio falls as d grows ({}), and the DLSC at {top:.0} km/h follows ({}, \
+             paper's law). {}",
+            damping.join(", "),
+            dl.join(", "),
+            if beats == 0 {
+                "No connected design of the paper beats the unconnected truck dynamically.".to_string()
+            } else {
+                format!("{beats} connected design(s) of the paper beat the unconnected truck dynamically.")
+            }
+        ));
+    }
+    let gaps = feasible_intervals(
+        weighted
+            .grid
+            .iter()
+            .filter_map(|m| Some((m.diameter_m? * 1e3, m.max_violation))),
+    );
+    if !gaps.is_empty() {
+        why.push(format!(
+            "With the paper's law the optimiser must keep the bump's Reynolds number at most {LAMINAR_LIMIT:.0}, which holds \
+             for d in {} on the start grid: its optimum is {:.1} mm.",
+            gaps.iter()
+                .map(|(a, b)| format!("[{a:.1}, {b:.1}] mm"))
+                .collect::<Vec<_>>()
+                .join(" and "),
+            weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3
+        ));
+    }
+    why.push(format!(
+        "A switchable conductor (the paper's closing suggestion): fully open on the bump and {:.0} mm at {:.0}-{:.0} km/h, \
+         it lowers the mean DLSC from {:.2} % (best fixed diameter, {:.1} mm) to {:.2} %, paper's law.",
+        schedule.rows.first().map_or(f64::NAN, |r| r.diameter_m * 1e3),
+        schedule
+            .rows
+            .iter()
+            .map(|r| r.speed_kmh)
+            .fold(f64::INFINITY, f64::min),
+        schedule.rows.iter().map(|r| r.speed_kmh).fold(0.0, f64::max),
+        schedule.best_fixed_mean_dlsc_percent,
+        schedule.best_fixed_diameter_m * 1e3,
+        schedule.mean_dlsc_percent
+    ));
+    if let (Some(b), Some(t3)) = (inp.full, inp.t3) {
+        let paper_30 = t3
+            .cells
+            .iter()
+            .filter(|c| c.design == "d = 30 mm")
+            .max_by(|a, c| a.speed_kmh.total_cmp(&c.speed_kmh))
+            .and_then(|c| c.paper_dlsc_percent);
+        why.push(format!(
+            "The paper's law does not hold where the trade-off is decided (section g2): with all-regime and unsteady friction \
+             the dynamic penalty of large diameters shrinks (d = 30 mm at {top:.0} km/h: {:.1} % instead of {:.1} %; the \
+             paper: {} %), which moves the optimum from {:.1} mm to {d_rec:.1} mm. Design with the full law.",
+            top_speed_dlsc(&b.table3, "d = 30 mm"),
+            top_speed_dlsc(t3, "d = 30 mm"),
+            fmt_opt(paper_30, 1),
+            weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3
+        ));
+    }
+    blocks.push(Block::Paragraph("Why:".into()));
+    blocks.push(Block::List(why));
+    blocks.extend(inp.omitted.iter().map(|o| Block::Note(o.clone())));
+    Section {
+        id: "summary".into(),
+        title: "The answer".into(),
+        blocks,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Limit cases of the interval reader: gaps, a one-point interval, none,
+    /// unsorted input, and a failed evaluation (NaN violation) as infeasible.
+    #[test]
+    fn feasible_intervals_are_read_off_the_grid() {
+        let grid = [
+            (19.0, 0.0),
+            (5.0, 0.0),
+            (8.0, 0.0),
+            (11.0, 0.2),
+            (40.0, -0.1),
+            (30.0, f64::NAN),
+        ];
+        assert_eq!(
+            feasible_intervals(grid),
+            vec![(5.0, 8.0), (19.0, 19.0), (40.0, 40.0)]
+        );
+        assert!(feasible_intervals([(5.0, 1.0)]).is_empty());
+        assert_eq!(
+            feasible_intervals([(5.0, 0.0), (9.0, 0.0)]),
+            vec![(5.0, 9.0)]
+        );
+    }
+}
