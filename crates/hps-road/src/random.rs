@@ -315,7 +315,8 @@ impl RoadProfile for RandomRoad {
             sign = -1.0;
         }
         let u = p * self.inv_dx;
-        let i = (u.floor() as usize).min(self.nodes.len() - 2);
+        // u ≥ 0, so truncation is the floor (and needs no libm call).
+        let i = (u as usize).min(self.nodes.len() - 2);
         let theta = u - i as f64;
         let [z0, s0] = self.nodes[i];
         let [z1, s1] = self.nodes[i + 1];
