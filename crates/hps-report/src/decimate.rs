@@ -47,8 +47,12 @@ impl MinMaxDecimator {
         }
     }
 
-    /// Adds the sample `y` at time `t`.
+    /// Adds the sample `y` at time `t` (a non-finite `y` or `t` is skipped:
+    /// a figure can show only finite values).
     pub fn push(&mut self, t: f64, y: f64) {
+        if !(t.is_finite() && y.is_finite()) {
+            return;
+        }
         if let Some((ts, ys)) = &mut self.raw {
             ts.push(t);
             ys.push(y);

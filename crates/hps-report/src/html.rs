@@ -254,6 +254,13 @@ pub fn display_header(h: &str) -> String {
         ("_s", "s"),
         ("_n", "N"),
     ];
+    // A difference of two percentages is in percentage points.
+    if let Some(stem) = h
+        .strip_suffix("_percent")
+        .filter(|s| s.contains("_minus_") || s.starts_with("difference"))
+    {
+        return format!("{} [percentage points]", stem.replace('_', " "));
+    }
     for (suffix, unit) in UNITS {
         if let Some(stem) = h.strip_suffix(suffix).filter(|s| !s.is_empty()) {
             return format!("{} [{unit}]", stem.replace('_', " "));
@@ -332,6 +339,10 @@ mod tests {
             ("peak_kn", "peak [kN]"),
             ("spectral_dlsc_percent", "spectral dlsc [%]"),
             ("gain_percent_points", "gain [percentage points]"),
+            (
+                "spectral_minus_paper_percent",
+                "spectral minus paper [percentage points]",
+            ),
             ("gas_stiffness_kn_per_m", "gas stiffness [kN/m]"),
             ("G22_mag_n_per_m", "G22 mag [N/m]"),
             ("peak_time_s", "peak time [s]"),

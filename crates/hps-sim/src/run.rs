@@ -452,7 +452,10 @@ struct Recorder<'a, R> {
     /// Where the samples go, how many went, and the error that stopped it.
     sink: &'a mut dyn SampleSink,
     samples: usize,
-    sink_error: Option<SinkError>,
+    /// The sample time and error of a sink that refused a sample.
+    sink_error: Option<(f64, SinkError)>,
+    /// The sample time and error where the model could not be evaluated.
+    sample_error: Option<(f64, String)>,
     /// Scratch: Reynolds number per conductor at a sample.
     reynolds: Vec<f64>,
     events: Vec<Event>,
@@ -524,10 +527,15 @@ impl<R: RoadProfile> Recorder<'_, R> {
     /// Evaluates the outputs at sample time `t`, state `x`, tracks events and
     /// extremes there, and hands them to the sink.
     fn sample(&mut self, t: f64, x: &[f64]) {
+        if self.sink_error.is_some() || self.sample_error.is_some() {
+            return;
+        }
         let mut dx = std::mem::take(&mut self.dx);
-        let ok = self.sys.eval(t, x, &mut dx).is_ok();
+        let r = self.sys.eval(t, x, &mut dx);
         self.dx = dx;
-        if !ok || self.sink_error.is_some() {
+        if let Err(e) = r {
+            // No sample may go missing: the run stops here, as failed.
+            self.sample_error = Some((t, e.to_string()));
             return;
         }
         let shared = Rc::clone(&self.sys.ws);
@@ -552,7 +560,7 @@ impl<R: RoadProfile> Recorder<'_, R> {
         };
         match self.sink.sample(&sample) {
             Ok(()) => self.samples += 1,
-            Err(e) => self.sink_error = Some(e),
+            Err(e) => self.sink_error = Some((t, e)),
         }
     }
 }
@@ -585,7 +593,7 @@ impl<R: RoadProfile> Observer for Recorder<'_, R> {
         let last = Rc::clone(&self.last);
         self.observe(step.t_new, &last.borrow());
         (self.progress)(step.t_new / self.t_end);
-        if self.bottomed.is_some() || self.sink_error.is_some() {
+        if self.bottomed.is_some() || self.sink_error.is_some() || self.sample_error.is_some() {
             Control::Stop
         } else {
             Control::Continue
@@ -708,6 +716,7 @@ pub fn simulate_into<R: RoadProfile>(
         sink,
         samples: 0,
         sink_error: None,
+        sample_error: None,
         reynolds: vec![0.0; nc],
         events: Vec::new(),
         lifted: vec![false; na],
@@ -731,8 +740,7 @@ pub fn simulate_into<R: RoadProfile>(
     let x0 = &model.equilibrium()[..n];
     let mut sys = Driven::new(model, road, last, weighting);
     let outcome = integrate(&mut sys, 0.0, x0, t_end, &breakpoints, &ode, &mut rec);
-    if let Some(source) = rec.sink_error.take() {
-        let time = rec.samples as f64 * dt;
+    if let Some((time, source)) = rec.sink_error.take() {
         return Err(SimError::Output { time, source });
     }
     let status = match outcome {
@@ -742,6 +750,15 @@ pub fn simulate_into<R: RoadProfile>(
             rec.summary.rhs_evaluations = o.stats.rhs_evaluations;
             match (o.status, rec.bottomed.take()) {
                 (_, Some((unit, time))) => RunStatus::GasBottomedOut { unit, time },
+                (_, None) if rec.sample_error.is_some() => {
+                    let (time, e) = rec.sample_error.take().expect("checked");
+                    RunStatus::IntegratorFailed {
+                        time,
+                        reason: format!(
+                            "the model could not be evaluated at the sample t = {time:.6} s: {e}"
+                        ),
+                    }
+                }
                 (Status::Finished, None) => RunStatus::Finished,
                 (s, None) => RunStatus::IntegratorFailed {
                     time: o.t,

@@ -48,9 +48,9 @@ pub use stochastic::{
     StochasticSettings,
 };
 pub use tables::{
-    bump_peaks, paper_table3, table2, table3, table3_cell, BumpSettings, Table2, Table2Axle,
-    Table2Row, Table3, Table3Cell, Table3Settings, PAPER_TABLE2_KN, PAPER_TABLE3_PERCENT,
-    PAPER_TABLE3_SPEEDS_KMH,
+    bump_peaks, has_paper_layout, paper_table3, table2, table3, table3_cell, BumpSettings, Table2,
+    Table2Axle, Table2Row, Table3, Table3Cell, Table3Settings, PAPER_TABLE2_KN,
+    PAPER_TABLE3_PERCENT, PAPER_TABLE3_SPEEDS_KMH,
 };
 pub use time_domain::{
     time_domain_load_sharing, Dynamics, RandomRoadProtocol, TimeAxle, TimeDomainLoadSharing,

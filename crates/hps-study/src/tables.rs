@@ -135,7 +135,7 @@ pub fn bump_peaks(
             status: run.status.to_string(),
         });
     }
-    let paper = (model.axles.len() == 3)
+    let paper = has_paper_layout(model)
         .then(|| design.paper_column())
         .flatten();
     let max_re = run
@@ -313,7 +313,9 @@ pub fn table3_cell(
         group: group.name.clone(),
         spectral_dlsc_percent: spec.groups[0].dlsc_percent,
         time_domain_dlsc_percent: None,
-        paper_dlsc_percent: paper_table3(design, speed_kmh),
+        paper_dlsc_percent: has_paper_layout(model)
+            .then(|| paper_table3(design, speed_kmh))
+            .flatten(),
         spectral_dlc_percent: spec.axles.iter().map(|a| a.dlc_percent).collect(),
         time_domain_dlc_percent: Vec::new(),
         stochastic_iterations: fp.iterations,
@@ -371,6 +373,17 @@ pub fn table3(
         length_m: settings.length_m,
         cells,
     })
+}
+
+/// True for a vehicle laid out as the paper's truck (three axles, whose
+/// first group is the last two): only then are the paper's values beside
+/// its results.
+pub fn has_paper_layout(model: &Model) -> bool {
+    let v = &model.vehicle;
+    v.axles.len() == 3
+        && v.groups.first().is_none_or(|g| {
+            g.axles.len() == 2 && g.axles[0] == v.axles[1].name && g.axles[1] == v.axles[2].name
+        })
 }
 
 /// The paper's Table 3 value for a design and speed, %.

@@ -323,6 +323,25 @@ impl Txn {
         f(log)
     }
 
+    /// Moves `other`'s undo steps into this commit's log, under one lock.
+    fn adopt(&self, other: &Txn) -> Result<()> {
+        let mut g = pending();
+        let moved = match g.iter().position(|(id, _)| *id == other.id) {
+            Some(i) => g.remove(i).1,
+            None => bail!("output commit was rolled back"),
+        };
+        match g.iter_mut().find(|(id, _)| *id == self.id) {
+            Some((_, log)) => {
+                log.extend(moved);
+                Ok(())
+            }
+            None => {
+                undo(moved);
+                bail!("output commit was rolled back")
+            }
+        }
+    }
+
     fn take(&self) -> Vec<Undo> {
         let mut g = pending();
         match g.iter().position(|(id, _)| *id == self.id) {
@@ -747,12 +766,9 @@ impl OutputSet {
                     tmp
                 }
                 Content::Staged(staged) => {
-                    // From now on this commit owns the temporary.
-                    let log = staged.txn.take();
-                    txn.step(|l| {
-                        l.extend(log);
-                        Ok(())
-                    })?;
+                    // From now on this commit owns the temporary (moved under
+                    // one lock, so a signal always finds it in one log).
+                    txn.adopt(&staged.txn)?;
                     staged
                         .finish()
                         .with_context(|| format!("cannot write {}", path.display()))?;

@@ -440,27 +440,54 @@ pub fn build(
     }
     let n_axles = base.axles.len();
     let mut frf_blocks = Vec::new();
-    if n_axles >= 3 {
+    let paper_layout = hps_study::has_paper_layout(&model0);
+    // The first group's panels (the paper's Fig. 3 for its tandem), at most 3 × 3.
+    let fig3_axles: Vec<usize> = base
+        .groups
+        .first()
+        .map(|g| {
+            g.axles
+                .iter()
+                .filter_map(|a| base.axle_index(a).map(|i| i + 1))
+                .take(3)
+                .collect()
+        })
+        .unwrap_or_default();
+    if fig3_axles.len() >= 2 {
+        let group = &base.groups[0].name;
+        let panels: Vec<(usize, usize)> = fig3_axles
+            .iter()
+            .flat_map(|&i| fig3_axles.iter().map(move |&j| (i, j)))
+            .collect();
+        let names = panels
+            .iter()
+            .map(|(i, j)| frf_cmd::gij(*i, *j, n_axles))
+            .collect::<Vec<_>>()
+            .join(", ");
         let fig3 = files.add(
             "frf/fig3.svg",
             hps_report::panel_svg(&frf_cmd::panel_figure(
                 &frfs,
-                &[(2, 2), (2, 3), (3, 2), (3, 3)],
-                2,
-                2,
-                "Fig. 3 reproduced: tandem tyre-force FRFs",
+                &panels,
+                fig3_axles.len(),
+                fig3_axles.len(),
+                &if paper_layout {
+                    "Fig. 3 reproduced: tandem tyre-force FRFs".to_string()
+                } else {
+                    format!("{group} tyre-force FRFs")
+                },
             ))?,
         );
         frf_blocks.push(Block::Figure {
             src: fig3,
-            caption: if connected {
-                "G22, G23, G32, G33 for the unconnected truck and d = 10, 20, 30 mm (compare the paper's Fig. 3)".into()
-            } else {
-                "G22, G23, G32, G33 (the panels of the paper's Fig. 3)".into()
+            caption: match (connected, paper_layout) {
+                (true, true) => "G22, G23, G32, G33 for the unconnected truck and d = 10, 20, 30 mm (compare the paper's Fig. 3)".into(),
+                (false, true) => "G22, G23, G32, G33 (the panels of the paper's Fig. 3)".into(),
+                _ => format!("{names}: the {group} group's tyre forces per road displacement under its axles"),
             },
         });
     }
-    if connected {
+    if connected && paper_layout {
         frf_blocks.push(Block::List(vec![
             "Below body bounce the connected G22 and G33 fall towards zero (the equaliser makes the truck statically determinate); the unconnected ones stay near 2e5 and 1e5 N/m.".into(),
             "Between bounce and wheel hop the connected FRFs are lower on about 2-5 Hz; near 7 Hz the curves cross, so the paper's 2-7 Hz is only roughly reproduced.".into(),
@@ -601,10 +628,12 @@ pub fn build(
                 table2_rms(&t2).unwrap_or(f64::NAN)
             ))
     } else {
-        Block::Paragraph(format!(
-            "RMS difference from the paper's Table 2 (where it has a value for this design): {:.2} kN.",
-            table2_rms(&t2).unwrap_or(f64::NAN)
-        ))
+        Block::Paragraph(match table2_rms(&t2) {
+            Some(rms) => format!(
+                "RMS difference from the paper's Table 2 (where it has a value for this design): {rms:.2} kN."
+            ),
+            None => "The paper's Table 2 has no values for this vehicle (it is not laid out as the paper's three-axle truck).".into(),
+        })
     });
     if let Some(t3) = &t3 {
         let mut t3_table = table3_table(t3)?;
@@ -879,6 +908,7 @@ pub fn build(
             .then(|| "optimise/pareto_full_law.svg".to_string()),
         bumps: bump_figs,
         omitted: &omitted,
+        n_conductors: base.conductors.len(),
     });
     sections.insert(0, summary);
     sections.push(Section {

@@ -35,6 +35,8 @@ pub struct SummaryInputs<'a> {
     pub bumps: Vec<(Option<f64>, String)>,
     /// Notes on what the report left out.
     pub omitted: &'a [String],
+    /// Number of conductors (the sizing gives every one the same diameter).
+    pub n_conductors: usize,
 }
 
 fn unconnected(front: &SizingFront) -> Option<&SizingMeasures> {
@@ -58,15 +60,17 @@ fn max(v: &[f64]) -> f64 {
     v.iter().copied().fold(f64::NAN, f64::max)
 }
 
-/// The least damping ratio of the anti-phase hop modes of `design`.
-fn anti_phase_damping(modal: &Table, design: &str) -> Option<f64> {
+/// The least damping ratio of `group`'s anti-phase hop modes of `design`
+/// (modal labels name the group: `tandem anti-phase hop`).
+fn anti_phase_damping(modal: &Table, design: &str, group: &str) -> Option<f64> {
+    let label = format!("{group} anti-phase");
     let col = |name: &str| modal.headers().iter().position(|h| h == name);
     let (d, m, z) = (col("design")?, col("mode")?, col("damping_ratio")?);
     modal
         .rows()
         .iter()
         .filter(|r| matches!(&r[d], Cell::Text(t) if t == design))
-        .filter(|r| matches!(&r[m], Cell::Text(t) if t.contains("anti-phase")))
+        .filter(|r| matches!(&r[m], Cell::Text(t) if t.starts_with(&label)))
         .filter_map(|r| match r[z] {
             Cell::Num(v) => Some(v),
             Cell::Text(_) => None,
@@ -136,10 +140,16 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
             .map_or("n/a".to_string(), |x| format!("{x:.digits$}"))
     };
     blocks.push(Block::Paragraph(format!(
-        "Recommended: a conductor of d = {d_rec:.1} mm between the {group} units (the equal-weight optimum of static \
-         against dynamic load sharing, with the {law}). On the 5 km/h bump it keeps the {group} axles' peak tyre forces \
-         within {:.2} % of each other (unconnected: {} %); on the ISO 8608 class-A road at {top:.0} km/h its DLSC is \
+        "Recommended: {} of d = {d_rec:.1} mm{} (the equal-weight optimum of static against dynamic load \
+         sharing of the {group} group, with the {law}). On the 5 km/h bump the {group} axles' peak tyre forces stay \
+         within {:.2} % of each other (unconnected: {} %); on the ISO 8608 class-A road at {top:.0} km/h their DLSC is \
          {dlsc:.2} % (unconnected: {} %).",
+        if inp.n_conductors > 1 { "conductors" } else { "a conductor" },
+        if inp.n_conductors > 1 {
+            format!(" in all {} conductors, which the sizing varies together", inp.n_conductors)
+        } else {
+            format!(" between the {group} units")
+        },
         m.static_measure * 100.0,
         fmt_opt(s_u, 1),
         fmt_opt(dlsc_u, 2),
@@ -279,31 +289,61 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
             .map(|r| (r.conductor_diameter_mm, r.design.clone()))
             .collect();
         designs.sort_by(|a, b| a.0.unwrap_or(-1.0).total_cmp(&b.0.unwrap_or(-1.0)));
-        let damping: Vec<String> = designs
+        let connected: Vec<&(Option<f64>, String)> =
+            designs.iter().filter(|(d, _)| d.is_some()).collect();
+        let zeta: Vec<(String, f64)> = designs
             .iter()
-            .filter_map(|(_, d)| anti_phase_damping(inp.modal, d).map(|z| format!("{d}: {z:.3}")))
+            .filter_map(|(_, d)| anti_phase_damping(inp.modal, d, group).map(|z| (d.clone(), z)))
             .collect();
-        let dl: Vec<String> = designs
+        let zeta_connected: Vec<f64> = connected
             .iter()
-            .map(|(_, d)| format!("{d}: {:.2} %", top_speed_dlsc(t3, d)))
+            .filter_map(|(_, d)| zeta.iter().find(|(l, _)| l == d).map(|z| z.1))
             .collect();
+        let dl_connected: Vec<f64> = connected
+            .iter()
+            .map(|(_, d)| top_speed_dlsc(t3, d))
+            .collect();
+        let falls = |v: &[f64]| v.len() >= 2 && v.windows(2).all(|w| w[1] < w[0]);
+        let rises = |v: &[f64]| v.len() >= 2 && v.windows(2).all(|w| w[1] > w[0]);
+        let list = |v: Vec<String>| v.join(", ");
         let unc_top = top_speed_dlsc(t3, "unconnected");
-        let beats = designs
+        let beats = connected
             .iter()
-            .filter(|(d, l)| d.is_some() && top_speed_dlsc(t3, l) < unc_top)
+            .filter(|(_, l)| top_speed_dlsc(t3, l) < unc_top)
             .count();
-        why.push(format!(
-            "Dynamic sharing: the conductor lets the anti-phase wheel hop push oil through the line instead of the damper \
-             valves, so that mode's damping ratio falls as d grows ({}), and the DLSC at {top:.0} km/h follows ({}, \
-             paper's law). {}",
-            damping.join(", "),
-            dl.join(", "),
-            if beats == 0 {
-                "No connected design of the paper beats the unconnected truck dynamically.".to_string()
+        let mut text = String::from("Dynamic sharing: ");
+        if !zeta.is_empty() {
+            text += &format!(
+                "the damping ratio of the {group}'s anti-phase wheel hop is {} ({}); ",
+                list(zeta.iter().map(|(d, z)| format!("{d}: {z:.3}")).collect()),
+                if falls(&zeta_connected) {
+                    "it falls as d grows: the conductor lets that mode push oil through the line instead of the damper valves"
+                } else {
+                    "not monotone in d"
+                }
+            );
+        }
+        text += &format!(
+            "the DLSC at {top:.0} km/h is {} (paper's law){}. ",
+            list(
+                designs
+                    .iter()
+                    .map(|(_, d)| format!("{d}: {:.2} %", top_speed_dlsc(t3, d)))
+                    .collect()
+            ),
+            if rises(&dl_connected) {
+                ", rising with d"
             } else {
-                format!("{beats} connected design(s) of the paper beat the unconnected truck dynamically.")
+                ""
             }
-        ));
+        );
+        text += &if beats == 0 {
+            "No connected design of the paper's set beats the unconnected truck dynamically."
+                .to_string()
+        } else {
+            format!("{beats} connected design(s) of the paper's set beat the unconnected truck dynamically.")
+        };
+        why.push(text);
     }
     let gaps = feasible_intervals(
         weighted
@@ -313,8 +353,9 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
     );
     if !gaps.is_empty() {
         why.push(format!(
-            "With the paper's law the optimiser must keep the bump's Reynolds number at most {LAMINAR_LIMIT:.0}, which holds \
-             for d in {} on the start grid: its optimum is {:.1} mm.",
+            "With the paper's law the optimiser must keep the bump constraints (by default the bump's Reynolds number at \
+             most {LAMINAR_LIMIT:.0}, the laminar law's limit), which hold for d in {} on the start grid: its optimum is \
+             {:.1} mm.",
             gaps.iter()
                 .map(|(a, b)| format!("[{a:.1}, {b:.1}] mm"))
                 .collect::<Vec<_>>()
@@ -322,36 +363,69 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
             weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3
         ));
     }
-    why.push(format!(
-        "A switchable conductor (the paper's closing suggestion): fully open on the bump and {:.0} mm at {:.0}-{:.0} km/h, \
-         it lowers the mean DLSC from {:.2} % (best fixed diameter, {:.1} mm) to {:.2} %, paper's law.",
-        schedule.rows.first().map_or(f64::NAN, |r| r.diameter_m * 1e3),
-        schedule
+    if !schedule.rows.is_empty() {
+        let rows = schedule
             .rows
             .iter()
-            .map(|r| r.speed_kmh)
-            .fold(f64::INFINITY, f64::min),
-        schedule.rows.iter().map(|r| r.speed_kmh).fold(0.0, f64::max),
-        schedule.best_fixed_mean_dlsc_percent,
-        schedule.best_fixed_diameter_m * 1e3,
-        schedule.mean_dlsc_percent
-    ));
-    if let (Some(b), Some(t3)) = (inp.full, inp.t3) {
-        let paper_30 = t3
-            .cells
-            .iter()
-            .filter(|c| c.design == "d = 30 mm")
-            .max_by(|a, c| a.speed_kmh.total_cmp(&c.speed_kmh))
-            .and_then(|c| c.paper_dlsc_percent);
+            .map(|r| format!("{:.1} mm at {:.0} km/h", r.diameter_m * 1e3, r.speed_kmh))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let (sched, fixed) = (
+            schedule.mean_dlsc_percent,
+            schedule.best_fixed_mean_dlsc_percent,
+        );
+        let verdict = if sched < fixed {
+            format!("lowers the mean DLSC from {fixed:.2} % (best fixed diameter, {:.1} mm) to {sched:.2} %", schedule.best_fixed_diameter_m * 1e3)
+        } else {
+            format!("does not beat the best fixed diameter ({:.1} mm: mean DLSC {fixed:.2} % against {sched:.2} %)", schedule.best_fixed_diameter_m * 1e3)
+        };
+        let caveats = [
+            (!schedule.bump_constraints_met).then_some("the open valve violates a bump constraint"),
+            (!schedule.best_fixed_feasible)
+                .then_some("the best fixed diameter violates a constraint"),
+        ]
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>();
         why.push(format!(
-            "The paper's law does not hold where the trade-off is decided (section g2): with all-regime and unsteady friction \
-             the dynamic penalty of large diameters shrinks (d = 30 mm at {top:.0} km/h: {:.1} % instead of {:.1} %; the \
-             paper: {} %), which moves the optimum from {:.1} mm to {d_rec:.1} mm. Design with the full law.",
-            top_speed_dlsc(&b.table3, "d = 30 mm"),
-            top_speed_dlsc(t3, "d = 30 mm"),
-            fmt_opt(paper_30, 1),
-            weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3
+            "A switchable conductor (the paper's closing suggestion), fully open ({:.0} mm) on the bump and {rows} on the road, \
+             {verdict}, paper's law{}.",
+            schedule.bump_diameter_m * 1e3,
+            if caveats.is_empty() {
+                String::new()
+            } else {
+                format!(" (but {})", caveats.join("; "))
+            }
         ));
+    }
+    if let (Some(b), Some(t3), Some((re, alpha))) = (inp.full, inp.t3, validity) {
+        let big = inp
+            .t2
+            .rows
+            .iter()
+            .filter_map(|r| Some((r.conductor_diameter_mm?, r.design.clone())))
+            .max_by(|a, c| a.0.total_cmp(&c.0));
+        if let Some((_, big)) = big {
+            let (full, paper_law) = (top_speed_dlsc(&b.table3, &big), top_speed_dlsc(t3, &big));
+            let paper_value = t3
+                .cells
+                .iter()
+                .filter(|c| c.design == big)
+                .max_by(|a, c| a.speed_kmh.total_cmp(&c.speed_kmh))
+                .and_then(|c| c.paper_dlsc_percent)
+                .map(|p| format!("; the paper: {p:.1} %"))
+                .unwrap_or_default();
+            let holds = re <= LAMINAR_LIMIT && alpha <= QUASI_STEADY_LIMIT;
+            why.push(format!(
+                "The conductor law: on the road the paper's laminar, quasi-steady law {} (Reynolds number up to {re:.0}, \
+                 Womersley number up to {alpha:.1}; section g2). With all-regime and unsteady friction the DLSC of {big} \
+                 at {top:.0} km/h is {full:.1} % instead of {paper_law:.1} %{paper_value}, and the optimum moves from {:.1} mm \
+                 to {d_rec:.1} mm.{}",
+                if holds { "holds" } else { "does not hold" },
+                weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3,
+                if holds { "" } else { " Design with the full law." }
+            ));
+        }
     }
     blocks.push(Block::Paragraph("Why:".into()));
     blocks.push(Block::List(why));

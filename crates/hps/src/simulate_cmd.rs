@@ -591,6 +591,16 @@ impl Streamed<'_> {
         let (model, s, out, stem) = (self.model, self.settings, self.out, self.stem);
         let csv_path = out.join(format!("{stem}.csv"));
         let svg_path = out.join(format!("{stem}_tyre_forces.svg"));
+        let partial_path = out.join(format!("{stem}.partial.csv"));
+        // Refuse a target of the wrong kind before a long run, not after it.
+        for p in [&svg_path, &partial_path] {
+            if std::fs::metadata(p).is_ok_and(|m| m.is_dir()) {
+                bail!(
+                    "cannot write {}: it is a folder, expected a file (or a path that does not exist); nothing was run",
+                    p.display()
+                );
+            }
+        }
         let staged = StagedFile::create(&csv_path).with_context(|| {
             format!("--out {}: the run's files were not written", out.display())
         })?;
@@ -608,7 +618,7 @@ impl Streamed<'_> {
             (Err(e), Ok(_)) => return Err(e),
         };
         if let Some(t) = r.status.stopped_at() {
-            let partial = out.join(format!("{stem}.partial.csv"));
+            let partial = partial_path;
             let mut set = io::OutputSet::files();
             set.add_staged(&partial, staged)?;
             let kept = match set.commit() {

@@ -5,9 +5,9 @@
 //! of the sections; the report itself must log nothing to the console.
 //! A screenshot is kept under the target folder as a test artifact.
 //!
-//! Chromium is Debian's `chromium` (`.ci/run` installs it when missing);
-//! `HPS_CHROMIUM` names another binary. Without one the test fails, unless
-//! `HPS_SKIP_BROWSER=1` says that this machine cannot run it.
+//! Chromium is Debian's `chromium` (`.ci/test` installs it when missing);
+//! `HPS_CHROMIUM` names another binary. Without one the test fails;
+//! `HPS_SKIP_BROWSER=1` skips it (and says so) on a machine that cannot run it.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -29,9 +29,11 @@ fn chromium() -> Option<PathBuf> {
 /// The flags this machine's closed network needs (no background
 /// connections), for a headless run as root.
 fn browser(user_data: &Path) -> Option<Command> {
+    if std::env::var("HPS_SKIP_BROWSER").as_deref() == Ok("1") {
+        return None;
+    }
     let bin = match chromium() {
         Some(b) => b,
-        None if std::env::var("HPS_SKIP_BROWSER").as_deref() == Ok("1") => return None,
         None => panic!(
             "no Chromium found (install Debian's `chromium`, set HPS_CHROMIUM, or set HPS_SKIP_BROWSER=1)"
         ),
