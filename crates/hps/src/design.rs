@@ -107,6 +107,28 @@ pub struct DesignArgs {
 }
 
 impl DesignArgs {
+    /// The design flags from values (the Python front end's keyword
+    /// arguments), with clap's rules: a diameter and `unconnected` exclude
+    /// each other, and the law names are the flags' values.
+    pub fn from_values(
+        conductor_diameter_mm: Option<f64>,
+        unconnected: bool,
+        conductor_friction: Option<&str>,
+        conductor_dynamics: Option<&str>,
+    ) -> Result<DesignArgs> {
+        if unconnected && conductor_diameter_mm.is_some() {
+            bail!("--conductor-diameter-mm cannot be used with --unconnected");
+        }
+        if let Some(d) = conductor_diameter_mm {
+            in_range("--conductor-diameter-mm", d, lim::DIAMETER_MM)?;
+        }
+        Ok(DesignArgs {
+            conductor_diameter_mm,
+            unconnected,
+            law: ConductorLawArgs::from_names(conductor_friction, conductor_dynamics)?,
+        })
+    }
+
     pub fn apply(&self, v: &Vehicle) -> Result<Vehicle> {
         let mut v = if self.unconnected {
             v.unconnected()
@@ -163,7 +185,32 @@ pub struct ConductorLawArgs {
     pub inertance: bool,
 }
 
+/// Parses the value `s` of flag `flag` as the clap enum `T`.
+fn value_enum<T: clap::ValueEnum>(flag: &str, s: &str) -> Result<T> {
+    T::from_str(s, false).map_err(|_| {
+        let names: Vec<String> = T::value_variants()
+            .iter()
+            .filter_map(|v| v.to_possible_value().map(|p| p.get_name().to_string()))
+            .collect();
+        anyhow::anyhow!("{flag} `{s}`: expected one of {}", names.join(", "))
+    })
+}
+
 impl ConductorLawArgs {
+    /// The law flags from their values (`laminar`, `all-regime`;
+    /// `quasi-steady`, `inertance`, `unsteady`); `None` keeps the file's.
+    pub fn from_names(friction: Option<&str>, dynamics: Option<&str>) -> Result<Self> {
+        Ok(ConductorLawArgs {
+            conductor_friction: friction
+                .map(|s| value_enum("--conductor-friction", s))
+                .transpose()?,
+            conductor_dynamics: dynamics
+                .map(|s| value_enum("--conductor-dynamics", s))
+                .transpose()?,
+            inertance: false,
+        })
+    }
+
     /// The friction and dynamics the flags ask for (`None`: keep the file's).
     pub fn choice(
         &self,

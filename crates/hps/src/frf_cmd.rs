@@ -49,10 +49,54 @@ pub struct DesignFrf {
     pub response: FrequencyResponse,
 }
 
+/// One design's linear models, ready to sweep: the fitted state space (for
+/// its poles) and the exact frequency-domain model.
+pub struct DesignModel {
+    pub label: String,
+    /// The valve linearisation's description.
+    pub valve: String,
+    pub model: hps_model::Model,
+    pub lin: hps_linear::Linearisation,
+    pub exact: ExactModel,
+}
+
+impl DesignModel {
+    /// Linearises `vehicle` (its design and conductor law already applied)
+    /// under the `--valve` linearisation `valve`, tyre forces as outputs.
+    pub fn new(vehicle: &hps_model::Vehicle, label: String, valve: &str) -> Result<Self> {
+        let model = hps_model::Model::new(vehicle)?;
+        let spec = parse_valve(valve, &model)?;
+        let lin = linearise(&model, &spec.valve, OutputSet::tyre_forces_only())?;
+        let exact = ExactModel::new(&model, &spec.valve, OutputSet::tyre_forces_only(), None)?;
+        Ok(DesignModel {
+            label,
+            valve: spec.description,
+            model,
+            lin,
+            exact,
+        })
+    }
+
+    /// The fitted model's poles, 1/s.
+    pub fn poles(&self) -> Result<Vec<num_complex::Complex<f64>>> {
+        Ok(modes(&self.model, &self.lin)?
+            .iter()
+            .map(|md| md.eigenvalue)
+            .collect())
+    }
+
+    /// The tyre-force response on `grid`. Unsteady conductors use their
+    /// exact (Womersley) impedance, closed at ports (hps-study's
+    /// [`ExactModel`]).
+    pub fn sweep(&self, grid: &FrequencyGrid) -> Result<FrequencyResponse> {
+        let ev = self.exact.evaluator_for_grid(grid)?;
+        ev.sweep(grid)
+            .map_err(|e| anyhow::anyhow!("frequency response of {}: {e}", self.label))
+    }
+}
+
 /// Linearises every design and sweeps them in parallel on one grid, refined
-/// near the lightly damped poles of all of them. Unsteady conductors use
-/// their exact (Womersley) impedance, closed at ports (hps-study's
-/// [`ExactModel`]); the grid refinement uses the fitted model's poles.
+/// near the lightly damped poles of all of them (the fitted models' poles).
 pub fn compute(
     vehicle: &hps_model::Vehicle,
     designs: &[Design],
@@ -65,31 +109,23 @@ pub fn compute(
     let mut models = Vec::new();
     for d in designs {
         let v = law.apply(&d.apply(vehicle)?);
-        let m = hps_model::Model::new(&v)?;
-        let spec = parse_valve(valve, &m)?;
-        let lin = linearise(&m, &spec.valve, OutputSet::tyre_forces_only())?;
-        let exact = ExactModel::new(&m, &spec.valve, OutputSet::tyre_forces_only(), None)?;
-        models.push((d.label(), spec.description, m, lin, exact));
+        models.push(DesignModel::new(&v, d.label(), valve)?);
     }
     let mut poles = Vec::new();
-    for (_, _, m, lin, _) in &models {
-        poles.extend(modes(m, lin)?.iter().map(|md| md.eigenvalue));
+    for m in &models {
+        poles.extend(m.poles()?);
     }
     let grid = FrequencyGrid::log_hz(from_hz, to_hz, points)?.refined_near_poles(&poles);
     let responses: Vec<FrequencyResponse> = models
         .par_iter()
-        .map(|(label, _, _, _, exact)| -> Result<FrequencyResponse> {
-            let ev = exact.evaluator_for_grid(&grid)?;
-            ev.sweep(&grid)
-                .map_err(|e| anyhow::anyhow!("frequency response of {label}: {e}"))
-        })
+        .map(|m| m.sweep(&grid))
         .collect::<Result<_>>()?;
     Ok(models
         .into_iter()
         .zip(responses)
-        .map(|((label, valve, _, _, _), response)| DesignFrf {
-            label,
-            valve,
+        .map(|(m, response)| DesignFrf {
+            label: m.label,
+            valve: m.valve,
             response,
         })
         .collect())

@@ -80,6 +80,12 @@ pub fn parse_vehicle(text: &str) -> Result<Vehicle> {
     }
 }
 
+/// The JSON text every `--json` output is written as: pretty, with a final
+/// line end.
+pub fn json_text(value: &impl serde::Serialize) -> Result<String> {
+    Ok(serde_json::to_string_pretty(value)? + "\n")
+}
+
 /// The JSON error of `text` with its field path, e.g.
 /// `units[0].stroke_limits_m: too many values (trailing characters at line 65 column 22)`.
 fn json_error_with_path(text: &str) -> Option<String> {

@@ -34,7 +34,6 @@ pub struct Args {
     pub out: Option<PathBuf>,
 }
 
-/// Parses `--valve`.
 /// A parsed `--valve`: the linearisation and the line that reports print for it.
 pub struct ValveSpec {
     pub valve: ValveLinearisation,
@@ -95,7 +94,7 @@ pub fn parse_valve(s: &str, model: &Model) -> Result<ValveSpec> {
 }
 
 #[derive(Serialize)]
-struct OperatingPoint {
+pub struct OperatingPoint {
     body_mass_kg: f64,
     pitch_inertia_kg_m2: f64,
     cg_behind_front_axle_m: f64,
@@ -104,7 +103,7 @@ struct OperatingPoint {
 }
 
 #[derive(Serialize)]
-struct UnitPoint {
+pub struct UnitPoint {
     name: String,
     static_gauge_pressure_p1_pa: f64,
     static_gas_pressure_p3_abs_pa: f64,
@@ -114,14 +113,14 @@ struct UnitPoint {
 }
 
 #[derive(Serialize)]
-struct AxlePoint {
+pub struct AxlePoint {
     name: String,
     static_tyre_force_n: f64,
     lever_arm_m: f64,
 }
 
 #[derive(Serialize)]
-struct ModeJson {
+pub struct ModeJson {
     label: String,
     eigenvalue_re_per_s: f64,
     eigenvalue_im_rad_per_s: f64,
@@ -129,8 +128,10 @@ struct ModeJson {
     damping_ratio: f64,
 }
 
+/// What `linearise --json` writes: the named state space, the operating
+/// point and the modes.
 #[derive(Serialize)]
-struct Export {
+pub struct Export {
     tool: String,
     vehicle: String,
     valve_linearisation: String,
@@ -140,19 +141,110 @@ struct Export {
     modes: Vec<ModeJson>,
 }
 
+/// A linearised vehicle: its model, valve linearisation, state space and
+/// modes, computed once for the JSON export and the text tables.
+pub struct Linearised {
+    pub vehicle: hps_model::Vehicle,
+    pub model: Model,
+    pub spec: ValveSpec,
+    pub lin: hps_linear::Linearisation,
+    pub modes: Vec<hps_linear::Mode>,
+}
+
+impl Linearised {
+    /// Linearises `vehicle` (with its design already applied) under the
+    /// `--valve` linearisation `valve`; `all_outputs` adds every output
+    /// beside the tyre forces.
+    pub fn new(vehicle: hps_model::Vehicle, valve: &str, all_outputs: bool) -> Result<Self> {
+        let model = Model::new(&vehicle)?;
+        let spec = parse_valve(valve, &model)?;
+        let outputs = if all_outputs {
+            OutputSet::all()
+        } else {
+            OutputSet::tyre_forces_only()
+        };
+        let lin = linearise(&model, &spec.valve, outputs)?;
+        let modes = modes(&model, &lin)?;
+        Ok(Linearised {
+            vehicle,
+            model,
+            spec,
+            lin,
+            modes,
+        })
+    }
+
+    /// The `linearise --json` document.
+    pub fn export(&self) -> Result<Export> {
+        let (vehicle, model, spec, lin, ms) = (
+            &self.vehicle,
+            &self.model,
+            &self.spec,
+            &self.lin,
+            &self.modes,
+        );
+        let resistances = spec.valve.resistances(model)?;
+        Ok(Export {
+        tool: format!("hps {}", env!("CARGO_PKG_VERSION")),
+        vehicle: vehicle.name.clone(),
+        valve_linearisation: spec.description.clone(),
+        note: "x' = A x + B u, y = C x + D u + E du/dt; SI units; u = road displacement under each axle (m), \
+               measured from the static equilibrium; tyre lift-off (max(0, .)) is dropped in the linear model",
+        operating_point: OperatingPoint {
+            body_mass_kg: model.body_mass,
+            pitch_inertia_kg_m2: model.pitch_inertia,
+            cg_behind_front_axle_m: model.x_g,
+            units: model
+                .units
+                .iter()
+                .zip(&resistances)
+                .map(|(u, r)| UnitPoint {
+                    name: u.name.clone(),
+                    static_gauge_pressure_p1_pa: u.p10,
+                    static_gas_pressure_p3_abs_pa: u.p30,
+                    static_strut_force_n: u.f0,
+                    gas_stiffness_n_per_m: u.gas_stiffness(),
+                    valve_resistance_pa_s_per_m3: *r,
+                })
+                .collect(),
+            axles: model
+                .axles
+                .iter()
+                .map(|a| AxlePoint { name: a.name.clone(), static_tyre_force_n: a.f_t0, lever_arm_m: a.lever })
+                .collect(),
+        },
+        state_space: lin.state_space.to_export(),
+        modes: ms
+            .iter()
+            .map(|m| ModeJson {
+                label: m.kind.label(),
+                eigenvalue_re_per_s: m.eigenvalue.re,
+                eigenvalue_im_rad_per_s: m.eigenvalue.im,
+                natural_frequency_hz: m.natural_hz,
+                damping_ratio: m.damping_ratio,
+            })
+            .collect(),
+        })
+    }
+
+    /// The `linearise --json` text (pretty JSON and a final line end).
+    pub fn export_json(&self) -> Result<String> {
+        io::json_text(&self.export()?)
+    }
+}
+
 pub fn run(args: Args) -> Result<()> {
     let vehicle = args.design.apply(&io::read_vehicle(&args.vehicle)?)?;
-    let model = Model::new(&vehicle)?;
-    let spec = parse_valve(&args.valve, &model)?;
-    let valve = &spec.valve;
-    let outputs = if args.all_outputs {
-        OutputSet::all()
-    } else {
-        OutputSet::tyre_forces_only()
-    };
-    let lin = linearise(&model, valve, outputs)?;
-    let ms = modes(&model, &lin)?;
-    let resistances = valve.resistances(&model)?;
+    let l = Linearised::new(vehicle, &args.valve, args.all_outputs)?;
+    if args.json {
+        let text = l.export_json()?;
+        match &args.out {
+            Some(p) => io::write_atomic(p, text.as_bytes())?,
+            None => crate::out::print(&text),
+        }
+        return Ok(());
+    }
+    let (vehicle, model, spec, lin, ms) = (&l.vehicle, &l.model, &l.spec, &l.lin, &l.modes);
     let ws = model.internals(
         &model.equilibrium(),
         &vec![0.0; model.axles.len()],
@@ -167,56 +259,6 @@ pub fn run(args: Args) -> Result<()> {
         &mut dx,
     )?;
     let residual = dx.iter().fold(0.0f64, |a, b| a.max(b.abs())) / G;
-
-    if args.json {
-        let export = Export {
-            tool: format!("hps {}", env!("CARGO_PKG_VERSION")),
-            vehicle: vehicle.name.clone(),
-            valve_linearisation: spec.description.clone(),
-            note: "x' = A x + B u, y = C x + D u + E du/dt; SI units; u = road displacement under each axle (m), \
-                   measured from the static equilibrium; tyre lift-off (max(0, .)) is dropped in the linear model",
-            operating_point: OperatingPoint {
-                body_mass_kg: model.body_mass,
-                pitch_inertia_kg_m2: model.pitch_inertia,
-                cg_behind_front_axle_m: model.x_g,
-                units: model
-                    .units
-                    .iter()
-                    .zip(&resistances)
-                    .map(|(u, r)| UnitPoint {
-                        name: u.name.clone(),
-                        static_gauge_pressure_p1_pa: u.p10,
-                        static_gas_pressure_p3_abs_pa: u.p30,
-                        static_strut_force_n: u.f0,
-                        gas_stiffness_n_per_m: u.gas_stiffness(),
-                        valve_resistance_pa_s_per_m3: *r,
-                    })
-                    .collect(),
-                axles: model
-                    .axles
-                    .iter()
-                    .map(|a| AxlePoint { name: a.name.clone(), static_tyre_force_n: a.f_t0, lever_arm_m: a.lever })
-                    .collect(),
-            },
-            state_space: lin.state_space.to_export(),
-            modes: ms
-                .iter()
-                .map(|m| ModeJson {
-                    label: m.kind.label(),
-                    eigenvalue_re_per_s: m.eigenvalue.re,
-                    eigenvalue_im_rad_per_s: m.eigenvalue.im,
-                    natural_frequency_hz: m.natural_hz,
-                    damping_ratio: m.damping_ratio,
-                })
-                .collect(),
-        };
-        let text = serde_json::to_string_pretty(&export)? + "\n";
-        match &args.out {
-            Some(p) => io::write_atomic(p, text.as_bytes())?,
-            None => crate::out::print(&text),
-        }
-        return Ok(());
-    }
 
     outln!("{}", vehicle.name);
     outln!("valve linearisation: {}", spec.description);
@@ -275,7 +317,7 @@ pub fn run(args: Args) -> Result<()> {
         "zeta",
         "eigenvalue [1/s]"
     );
-    for m in &ms {
+    for m in ms {
         outln!(
             "  {:<26} {:>12.4} {:>12.4} {:>10.4} {:>11.4} {:+11.4}j",
             m.kind.label(),

@@ -1,49 +1,12 @@
-//! `hps`: the command-line front end. It parses flags, reads files, calls the
-//! numerical crates and writes results; it is the only crate that touches
-//! the file system or the terminal.
-
-mod design;
-mod frf_cmd;
-mod io;
-mod linearise_cmd;
-mod optimise_cmd;
-mod out;
-mod report_beyond;
-mod report_cmd;
-mod report_summary;
-mod simulate_cmd;
-mod tables_cmd;
+//! `hps`: the command-line front end. It parses the arguments and calls the
+//! `hps` library ([`hps::Cli::run`]); it owns the process: the standard file
+//! descriptors, the signal and panic hooks that roll back uncommitted
+//! outputs, and the exit code.
 
 use std::io::Write;
 
-use clap::{Parser, Subcommand};
-
-/// Analysis and design of interconnected hydro-pneumatic truck suspensions.
-#[derive(Parser)]
-#[command(name = "hps", version, about, long_about = None)]
-struct Cli {
-    #[command(subcommand)]
-    command: Command,
-}
-
-#[derive(Subcommand)]
-enum Command {
-    /// Static equilibrium, linear state space (A, B, C, D) and modal table.
-    Linearise(linearise_cmd::Args),
-    /// Frequency responses G11…G33 of several designs: SVGs and CSV.
-    Frf(frf_cmd::Args),
-    /// Conductor sizing on clarabel: weighted optimum, Pareto front, semi-active schedule.
-    Optimise(optimise_cmd::Args),
-    /// The whole study as a folder with index.html, SVGs, CSVs and study.json.
-    Report(report_cmd::Args),
-    /// The paper's Table 2: peak tyre forces over the 5 km/h bump.
-    Table2(tables_cmd::Table2Args),
-    /// The paper's Table 3: tandem DLSC on random roads, spectral and time domain.
-    Table3(tables_cmd::Table3Args),
-    /// Nonlinear time-domain run over a speed bump or a random road.
-    #[command(subcommand)]
-    Simulate(simulate_cmd::Which),
-}
+use clap::Parser;
+use hps::{io, out, Cli};
 
 /// Makes sure file descriptors 0, 1 and 2 are open: if hps was started with
 /// one of them closed (`2>&-`), the first file it opened would get that
@@ -82,15 +45,7 @@ fn main() {
             std::process::exit(e.exit_code());
         }
     };
-    let result = match cli.command {
-        Command::Linearise(a) => linearise_cmd::run(a),
-        Command::Simulate(w) => simulate_cmd::run(w),
-        Command::Frf(a) => frf_cmd::run(a),
-        Command::Table2(a) => tables_cmd::run2(a),
-        Command::Report(a) => report_cmd::run(a),
-        Command::Optimise(a) => optimise_cmd::run(a),
-        Command::Table3(a) => tables_cmd::run3(a),
-    };
+    let result = cli.run();
     if let Err(err) = result {
         // Never eprintln! here: stderr may be closed, and that must not panic.
         let mut text = format!("error: {err}\n");

@@ -280,7 +280,7 @@ pub fn run(a: Args) -> Result<()> {
             front,
             schedule,
         };
-        crate::out::print(&(serde_json::to_string_pretty(&o)? + "\n"));
+        crate::out::print(&crate::io::json_text(&o)?);
         return Ok(());
     }
     outln!(

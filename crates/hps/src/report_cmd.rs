@@ -301,13 +301,16 @@ pub(crate) fn sizing_outputs(
 /// Computes the whole study in memory. The paper's designs need a conductor
 /// to resize: a vehicle without one is studied as it is (unconnected), and
 /// the sections about conductors (inertance, sizing) are left out with a
-/// note; without an axle group there is no Table 3 (DLSC).
+/// note; without an axle group there is no Table 3 (DLSC). `source` names
+/// where the vehicle came from (the vehicle file as given on the command
+/// line), for the page's subtitle and `study.json`.
 pub fn build(
-    vehicle_path: &Path,
+    vehicle: &Vehicle,
+    source: &str,
     spectral_only: bool,
     law: crate::design::ConductorLawArgs,
 ) -> Result<(Files, String)> {
-    let base = law.apply(&io::read_vehicle(vehicle_path)?);
+    let base = law.apply(vehicle);
     let model0 = Model::new(&base)?;
     let connected = !base.conductors.is_empty();
     let grouped = !base.groups.is_empty();
@@ -900,11 +903,7 @@ pub fn build(
 
     let page = Page {
         title: format!("hps study: {}", base.name),
-        subtitle: format!(
-            "hps {} from {}",
-            env!("CARGO_PKG_VERSION"),
-            vehicle_path.display()
-        ),
+        subtitle: format!("hps {} from {}", env!("CARGO_PKG_VERSION"), source),
         sections,
     };
     let html = hps_report::render_html(&page);
@@ -913,7 +912,7 @@ pub fn build(
     let st = StochasticSettings::default();
     let study = StudyJson {
         tool: format!("hps {}", env!("CARGO_PKG_VERSION")),
-        vehicle_file: vehicle_path.display().to_string(),
+        vehicle_file: source.to_string(),
         vehicle: &base,
         valve_linearisation: valves,
         frf_methods,
@@ -943,22 +942,35 @@ pub fn build(
             }),
         omitted: omitted.clone(),
     };
-    files.add("study.json", serde_json::to_string_pretty(&study)? + "\n");
+    files.add("study.json", io::json_text(&study)?);
     Ok((files, html))
+}
+
+/// Writes the report's `files` as the folder `out`, replaced as a whole
+/// (see `io::OutputSet::folder`); returns the number of files.
+pub fn write(out: &Path, files: Files) -> Result<usize> {
+    let mut set = io::OutputSet::folder(out);
+    for (name, data) in files.0 {
+        set.add(name, data)?;
+    }
+    let n = set.len();
+    set.commit()
+        .with_context(|| format!("cannot write the report to {}", out.display()))?;
+    Ok(n)
 }
 
 pub fn run(a: Args) -> Result<()> {
     let t0 = std::time::Instant::now();
     // Refuse a target of the wrong kind before the long computation.
     io::check_folder_target(&a.out).with_context(|| format!("--out {}", a.out.display()))?;
-    let (files, _) = build(&a.vehicle, a.spectral_only, a.law)?;
-    let mut set = io::OutputSet::folder(&a.out);
-    for (name, data) in files.0 {
-        set.add(name, data)?;
-    }
-    let n = set.len();
-    set.commit()
-        .with_context(|| format!("cannot write the report to {}", a.out.display()))?;
+    let vehicle = io::read_vehicle(&a.vehicle)?;
+    let (files, _) = build(
+        &vehicle,
+        &a.vehicle.display().to_string(),
+        a.spectral_only,
+        a.law,
+    )?;
+    let n = write(&a.out, files)?;
     outln!(
         "wrote {n} files to {} in {:.1} s; open {}",
         a.out.display(),

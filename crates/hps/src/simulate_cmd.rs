@@ -113,22 +113,91 @@ pub fn parse_class(s: &str) -> Result<RoadClass> {
 }
 
 fn settings(c: &Common) -> Result<SimSettings> {
-    if !(c.rtol.is_finite() && c.rtol > 0.0 && c.rtol < 1e-2) {
-        bail!(
-            "--rtol = {}: expected a relative tolerance between 0 and 1e-2",
-            c.rtol
-        );
+    sim_settings(c.rtol, c.sample_rate_hz)
+}
+
+/// The run settings of `--rtol` and `--sample-rate-hz` (checked).
+pub fn sim_settings(rtol: f64, sample_rate_hz: f64) -> Result<SimSettings> {
+    if !(rtol.is_finite() && rtol > 0.0 && rtol < 1e-2) {
+        bail!("--rtol = {rtol}: expected a relative tolerance between 0 and 1e-2");
     }
-    if !(c.sample_rate_hz.is_finite() && c.sample_rate_hz > 0.0) {
-        bail!(
-            "--sample-rate-hz = {}: expected a positive rate in Hz",
-            c.sample_rate_hz
-        );
-    }
+    in_range("--sample-rate-hz", sample_rate_hz, lim::SAMPLE_RATE_HZ)?;
     Ok(SimSettings {
-        rtol: c.rtol,
-        sample_rate_hz: c.sample_rate_hz,
+        rtol,
+        sample_rate_hz,
         ..SimSettings::default()
+    })
+}
+
+/// `simulate bump`'s protocol (MODEL.md §3.9): the axle inputs over a
+/// `height_m × length_m` bump at `speed_kmh`, and the run's end time, s.
+pub fn bump_inputs(
+    model: &Model,
+    speed_kmh: f64,
+    height_m: f64,
+    length_m: f64,
+) -> Result<(AxleInputs<SpeedBump>, f64)> {
+    in_range("--speed-kmh", speed_kmh, lim::BUMP_SPEED_KMH)?;
+    in_range("--height-m", height_m, lim::BUMP_HEIGHT_M)?;
+    in_range("--length-m", length_m, lim::BUMP_LENGTH_M)?;
+    let speed = Speed::from_kmh(speed_kmh).with_context(|| format!("--speed-kmh = {speed_kmh}"))?;
+    let bump = SpeedBump::new(height_m, length_m).context("--height-m / --length-m")?;
+    Ok(bump_protocol(model, bump, speed, 0.5, 4.0)?)
+}
+
+/// `simulate road`'s synthetic road: an ISO 8608 road of `spec`, ramped in
+/// over 3 s, at `speed_kmh`; the axle inputs and the run's end time, s.
+pub fn road_inputs(
+    model: &Model,
+    spec: &RandomRoadSpec,
+    speed_kmh: f64,
+) -> Result<(AxleInputs<RampIn<RandomRoad>>, f64)> {
+    in_range("--speed-kmh", speed_kmh, lim::ROAD_SPEED_KMH)?;
+    in_range("--distance-m", spec.length, lim::DISTANCE_M)?;
+    let speed = Speed::from_kmh(speed_kmh).with_context(|| format!("--speed-kmh = {speed_kmh}"))?;
+    let positions: Vec<f64> = model.axles.iter().map(|x| x.x).collect();
+    let t_end = 6.0 + spec.length / speed.mps() + positions_last(model) / speed.mps();
+    let road = RampIn::over_duration(RandomRoad::synthesize(spec)?, 0.0, 3.0, speed)?;
+    Ok((AxleInputs::new(road, speed, positions, 0.0)?, t_end))
+}
+
+/// A run's histories in memory: the CSV's columns ([`history_headers`])
+/// and the rows, row-major.
+pub struct History {
+    pub headers: Vec<String>,
+    pub values: Vec<f64>,
+}
+
+struct HistoryRows(Vec<f64>);
+
+impl SampleSink for HistoryRows {
+    fn sample(&mut self, s: &Sample<'_>) -> Result<(), SinkError> {
+        push_history_row(&mut self.0, s);
+        Ok(())
+    }
+}
+
+/// Runs `model` over `inputs` to `t_end` (at most [`lim::MAX_SAMPLES`]
+/// samples) and keeps every history; a run that stops early is an error,
+/// as in `simulate`.
+pub fn run_history<R: RoadProfile>(
+    model: &Model,
+    inputs: &AxleInputs<R>,
+    t_end: f64,
+    s: &SimSettings,
+) -> Result<History> {
+    crate::design::check_samples("simulate", t_end, s.sample_rate_hz)?;
+    let mut rows = HistoryRows(Vec::new());
+    let r = simulate_into(model, inputs, t_end, s, &mut rows, &mut |_| {})?;
+    if let Some(t) = r.status.stopped_at() {
+        bail!(
+            "the simulation failed: it stopped at t = {t:.3} s of {t_end:.3} s ({})",
+            r.status
+        );
+    }
+    Ok(History {
+        headers: history_headers(model),
+        values: rows.0,
     })
 }
 
@@ -172,9 +241,8 @@ fn prepare(c: &Common, speed_kmh: f64) -> Result<(hps_model::Vehicle, Model, Sim
 pub fn run(which: Which) -> Result<()> {
     match which {
         Which::Bump(a) => {
-            let (vehicle, model, s, speed) = prepare(&a.common, a.speed_kmh)?;
-            let bump = SpeedBump::new(a.height_m, a.length_m).context("--height-m / --length-m")?;
-            let (inputs, t_end) = bump_protocol(&model, bump, speed, 0.5, 4.0)?;
+            let (vehicle, model, s, _) = prepare(&a.common, a.speed_kmh)?;
+            let (inputs, t_end) = bump_inputs(&model, a.speed_kmh, a.height_m, a.length_m)?;
             check_streamed_samples("simulate bump", t_end, s.sample_rate_hz)?;
             let markers = model
                 .axles
@@ -206,8 +274,8 @@ pub fn run(which: Which) -> Result<()> {
         }
         Which::Road(a) => {
             let (vehicle, model, s, speed) = prepare(&a.common, a.speed_kmh)?;
-            let positions: Vec<f64> = model.axles.iter().map(|x| x.x).collect();
             if let Some(path) = &a.profile_csv {
+                let positions: Vec<f64> = model.axles.iter().map(|x| x.x).collect();
                 let text = std::fs::read_to_string(path)
                     .with_context(|| format!("cannot read road profile {}", path.display()))?;
                 let road = MeasuredRoad::from_csv(&text)
@@ -239,16 +307,14 @@ pub fn run(which: Which) -> Result<()> {
             }
             let class = parse_class(&a.class)?;
             let band = parse_band(&a.band_cycles_per_m)?;
-            let t_end = 6.0 + a.distance_m / speed.mps() + positions_last(&model) / speed.mps();
-            check_streamed_samples("simulate road", t_end, s.sample_rate_hz)?;
             let spec = RandomRoadSpec {
                 class,
                 band,
                 length: a.distance_m,
                 seed: a.seed,
             };
-            let road = RampIn::over_duration(RandomRoad::synthesize(&spec)?, 0.0, 3.0, speed)?;
-            let inputs = AxleInputs::new(road, speed, positions, 0.0)?;
+            let (inputs, t_end) = road_inputs(&model, &spec, a.speed_kmh)?;
+            check_streamed_samples("simulate road", t_end, s.sample_rate_hz)?;
             let caption = format!(
                 "{}: ISO 8608 class {} ({}-{} cycles/m, seed {}) at {:.0} km/h",
                 vehicle.name,

@@ -163,7 +163,7 @@ fn write_extras(
         set.add(p, hps_report::csv(table))?;
     }
     if let Some(p) = json {
-        set.add(p, serde_json::to_string_pretty(value)? + "\n")
+        set.add(p, io::json_text(value)?)
             .context("--csv and --json name the same file")?;
     }
     if set.len() > 0 {
