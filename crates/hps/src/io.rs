@@ -677,8 +677,14 @@ impl OutputSet {
         Ok(())
     }
 
+    /// Number of files in the set.
     pub fn len(&self) -> usize {
         self.entries.len()
+    }
+
+    /// Whether the set has no file.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
     }
 
     /// Commits the set with the fault hooks of `HPS_TEST_FAULT`.

@@ -265,7 +265,7 @@ pub fn run(a: Args) -> Result<()> {
             hps_report::csv(&schedule_table(sc)?),
         )?;
     }
-    if files.len() > 0 {
+    if !files.is_empty() {
         files.commit().with_context(|| {
             format!(
                 "--out {}: the sizing files were not written",

@@ -166,7 +166,7 @@ fn write_extras(
         set.add(p, io::json_text(value)?)
             .context("--csv and --json name the same file")?;
     }
-    if set.len() > 0 {
+    if !set.is_empty() {
         set.commit()
             .context("--csv/--json: the table files were not written")?;
     }

@@ -1,0 +1,338 @@
+"""hps: hydro-pneumatic truck suspensions from Python.
+
+The same computations as the ``hps`` command line (the same Rust library
+functions), returning data: numpy arrays for matrices, responses and time
+histories, and the ``--json`` documents as Python objects. Units are SI
+throughout except where a name says otherwise (``_hz``, ``_kmh``, ``_mm``,
+``_kn``, ``_percent``), exactly as in the CLI's JSON and CSV columns.
+
+>>> import hps
+>>> v = hps.Vehicle.from_file("fixtures/saglam2016.json")
+>>> ss = v.linearise(conductor_diameter_mm=20)
+>>> G = v.frf([1.0, 2.0, 5.0], conductor_diameter_mm=20)   # [output, input, frequency]
+
+Errors raise :class:`HpsError` (a ``ValueError``) with the CLI's message,
+naming the field or option, the value and the unit.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _hps
+from ._hps import HpsError
+
+__all__ = ["HpsError", "Vehicle", "StateSpace", "report", "__version__"]
+__version__ = _hps.__version__
+
+_Design = Union[str, float, int]
+
+
+def _design(
+    conductor_diameter_mm: Optional[float] = None,
+    unconnected: bool = False,
+    conductor_friction: Optional[str] = None,
+    conductor_dynamics: Optional[str] = None,
+) -> Tuple[Optional[float], bool, Optional[str], Optional[str]]:
+    """The CLI's design flags as the native module takes them."""
+    d = None if conductor_diameter_mm is None else float(conductor_diameter_mm)
+    return (d, bool(unconnected), conductor_friction, conductor_dynamics)
+
+
+def _join(values: Iterable[Any]) -> str:
+    """A list as the CLI's comma-separated flag value."""
+    if isinstance(values, str):
+        return values
+    return ",".join(str(v) for v in values)
+
+
+class StateSpace:
+    """The linear model of ``hps linearise --json``.
+
+    ``x' = A x + B u``, ``y = C x + D u + E du/dt``, SI units; ``u`` is the
+    road displacement under each axle (m), measured from the static
+    equilibrium. ``E`` is the tyre-damping feedthrough of the road velocity
+    (all zero when the tyres are undamped).
+
+    Attributes: ``A, B, C, D, E`` (numpy float64 arrays); ``state_names``,
+    ``input_names``, ``output_names`` and the matching ``*_units``;
+    ``operating_point`` and ``modes`` (as in the JSON); ``valve_linearisation``
+    (the line the CLI prints); ``json`` (the whole document as a dict).
+    """
+
+    def __init__(self, doc: Dict[str, Any]):
+        self.json = doc
+        ss = doc["state_space"]
+
+        def mat(key: str, rows: int, cols: int) -> np.ndarray:
+            return np.array(ss[key], dtype=float).reshape(rows, cols)
+
+        n, m, p = len(ss["states"]), len(ss["inputs"]), len(ss["outputs"])
+        self.A = mat("A", n, n)
+        self.B = mat("B", n, m)
+        self.C = mat("C", p, n)
+        self.D = mat("D", p, m)
+        self.E = mat("E", p, m)
+        self.state_names = [s["name"] for s in ss["states"]]
+        self.input_names = [s["name"] for s in ss["inputs"]]
+        self.output_names = [s["name"] for s in ss["outputs"]]
+        self.state_units = [s["unit"] for s in ss["states"]]
+        self.input_units = [s["unit"] for s in ss["inputs"]]
+        self.output_units = [s["unit"] for s in ss["outputs"]]
+        self.operating_point = doc["operating_point"]
+        self.modes = doc["modes"]
+        self.valve_linearisation = doc["valve_linearisation"]
+
+    def to_control(self):
+        """The python-control ``StateSpace`` ``(A, B, C, D)`` with hps's signal names.
+
+        python-control has no derivative feedthrough: a non-zero ``E`` is
+        refused (an :class:`HpsError`), since dropping it would change the
+        response. Needs ``pip install control``.
+        """
+        try:
+            import control
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("to_control() needs python-control: pip install control") from e
+        if np.any(self.E != 0.0):
+            raise HpsError(
+                "E (derivative feedthrough of the road velocity, N s/m) is non-zero: "
+                "python-control's StateSpace has no E term"
+            )
+        return control.ss(
+            self.A,
+            self.B,
+            self.C,
+            self.D,
+            states=self.state_names,
+            inputs=self.input_names,
+            outputs=self.output_names,
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"<hps.StateSpace {len(self.state_names)} states, {len(self.input_names)} inputs, "
+            f"{len(self.output_names)} outputs; valve: {self.valve_linearisation}>"
+        )
+
+
+class Frf(np.ndarray):
+    """A complex frequency response ``[output, input, frequency]`` (numpy
+    array) carrying ``freqs_hz``, ``output_names``, ``input_names``,
+    ``method`` (the FRF method hps used) and ``valve_linearisation``."""
+
+    freqs_hz: np.ndarray
+    output_names: List[str]
+    input_names: List[str]
+    method: str
+    valve_linearisation: str
+
+
+class Vehicle:
+    """A validated vehicle description (the JSON vehicle file).
+
+    Build it with :meth:`from_file` or :meth:`from_json`; an invalid file
+    raises :class:`HpsError` naming the field, the value, the range and the
+    unit. Analyses take the CLI's design flags as keyword arguments:
+    ``conductor_diameter_mm`` (every conductor), ``unconnected`` (remove the
+    conductors), ``conductor_friction`` (``"laminar"`` | ``"all-regime"``)
+    and ``conductor_dynamics`` (``"quasi-steady"`` | ``"inertance"`` |
+    ``"unsteady"``); ``None`` keeps what the file says.
+    """
+
+    def __init__(self, json_text: str, source: Optional[str] = None):
+        # Canonical, validated JSON; every call hands it to the native module.
+        self._json = _hps.vehicle_from_json(json_text)
+        self.source = source
+
+    @classmethod
+    def from_file(cls, path: Union[str, os.PathLike]) -> "Vehicle":
+        """Reads and validates a vehicle file (JSON)."""
+        path = os.fspath(path)
+        return cls(_hps.vehicle_from_file(path), source=path)
+
+    @classmethod
+    def from_json(cls, text: str) -> "Vehicle":
+        """Parses and validates vehicle JSON text."""
+        return cls(text)
+
+    def to_json(self) -> str:
+        """The vehicle as JSON text (hps's canonical form; reads back equal)."""
+        return self._json
+
+    @property
+    def name(self) -> str:
+        return json.loads(self._json)["name"]
+
+    def __repr__(self) -> str:
+        return f"<hps.Vehicle {self.name!r}>"
+
+    def linearise(
+        self,
+        conductor_diameter_mm: Optional[float] = None,
+        unconnected: bool = False,
+        valve: str = "stochastic",
+        all_outputs: bool = False,
+        conductor_friction: Optional[str] = None,
+        conductor_dynamics: Optional[str] = None,
+    ) -> StateSpace:
+        """``hps linearise --json``: the linear model about the static equilibrium.
+
+        ``valve``: ``"stochastic"`` (at the vehicle's reference road),
+        ``"tangent"``, ``"harmonic:<m/s>"`` or ``"harmonic-flow:<m^3/s>"``.
+        ``all_outputs`` adds strut forces, strokes, body acceleration, flows
+        and pressures to the tyre forces.
+        """
+        design = _design(conductor_diameter_mm, unconnected, conductor_friction, conductor_dynamics)
+        text = _hps.linearise(self._json, design, valve, bool(all_outputs))
+        return StateSpace(json.loads(text))
+
+    def frf(
+        self,
+        freqs_hz: Sequence[float],
+        conductor_diameter_mm: Optional[float] = None,
+        unconnected: bool = False,
+        valve: str = "stochastic",
+        conductor_friction: Optional[str] = None,
+        conductor_dynamics: Optional[str] = None,
+    ) -> Frf:
+        """Tyre force per road displacement (N/m) at ``freqs_hz`` (Hz, positive,
+        increasing), as ``hps frf`` computes it: complex, ``[output, input,
+        frequency]``. Unsteady conductors use their exact impedance."""
+        f = np.asarray(freqs_hz, dtype=float).ravel()
+        design = _design(conductor_diameter_mm, unconnected, conductor_friction, conductor_dynamics)
+        raw, p, m, outs, ins, method, valve_text = _hps.frf(
+            self._json, [float(x) for x in f], design, valve
+        )
+        g = np.frombuffer(raw, dtype=np.complex128).reshape(p, m, len(f)).copy().view(Frf)
+        g.freqs_hz = f
+        g.output_names = outs
+        g.input_names = ins
+        g.method = method
+        g.valve_linearisation = valve_text
+        return g
+
+    def simulate_bump(
+        self,
+        speed_kmh: float = 5.0,
+        height_m: float = 0.10,
+        length_m: float = 1.0,
+        conductor_diameter_mm: Optional[float] = None,
+        unconnected: bool = False,
+        conductor_friction: Optional[str] = None,
+        conductor_dynamics: Optional[str] = None,
+        rtol: float = 1e-7,
+        sample_rate_hz: float = 200.0,
+    ) -> Dict[str, np.ndarray]:
+        """``hps simulate bump``: the nonlinear run over the 1 - cos bump.
+
+        Returns the histories as ``{column: numpy array}``, named as the CSV's
+        columns (``time_s``, ``z_r_F_m``, ``F_t_F_n``, ...). A run that stops
+        early raises :class:`HpsError`.
+        """
+        design = _design(conductor_diameter_mm, unconnected, conductor_friction, conductor_dynamics)
+        names, raw = _hps.simulate_bump(
+            self._json, design, float(rtol), float(sample_rate_hz),
+            float(speed_kmh), float(height_m), float(length_m),
+        )
+        return _columns(names, raw)
+
+    def simulate_road(
+        self,
+        speed_kmh: float,
+        road_class: str = "A",
+        band_cycles_per_m: Tuple[float, float] = (0.01, 0.5),
+        seed: int = 1,
+        distance_m: float = 1000.0,
+        conductor_diameter_mm: Optional[float] = None,
+        unconnected: bool = False,
+        conductor_friction: Optional[str] = None,
+        conductor_dynamics: Optional[str] = None,
+        rtol: float = 1e-7,
+        sample_rate_hz: float = 200.0,
+    ) -> Dict[str, np.ndarray]:
+        """``hps simulate road``: the nonlinear run on a seeded ISO 8608 road
+        (class A-E, band in cycles/m, analysed length in m), columns as in
+        the CSV."""
+        design = _design(conductor_diameter_mm, unconnected, conductor_friction, conductor_dynamics)
+        names, raw = _hps.simulate_road(
+            self._json, design, float(rtol), float(sample_rate_hz), float(speed_kmh),
+            road_class, _join(band_cycles_per_m), int(seed), float(distance_m),
+        )
+        return _columns(names, raw)
+
+    def table2(
+        self,
+        designs: Union[str, Sequence[_Design]] = ("10", "20", "30", "unconnected"),
+        conductor_friction: Optional[str] = None,
+        conductor_dynamics: Optional[str] = None,
+    ) -> Dict[str, Any]:
+        """``hps table2 --json`` as a Python object: peak tyre forces over the
+        5 km/h bump beside the paper's. ``designs``: ``"unconnected"`` and/or
+        conductor diameters in mm."""
+        return json.loads(
+            _hps.table2(
+                self._json, _join(designs), _design(None, False, conductor_friction, conductor_dynamics)
+            )
+        )
+
+    def table3(
+        self,
+        designs: Union[str, Sequence[_Design]] = ("10", "20", "30", "unconnected"),
+        road_class: str = "A",
+        band_cycles_per_m: Tuple[float, float] = (0.01, 0.5),
+        speeds_kmh: Union[str, Sequence[float]] = (60, 70, 80, 90),
+        seed: int = 2016,
+        distance_m: float = 1000.0,
+        spectral_only: bool = False,
+        conductor_friction: Optional[str] = None,
+        conductor_dynamics: Optional[str] = None,
+    ) -> Dict[str, Any]:
+        """``hps table3 --json`` as a Python object: tandem DLSC (percent),
+        spectral and (unless ``spectral_only``) time domain."""
+        return json.loads(
+            _hps.table3(
+                self._json,
+                _join(designs),
+                _design(None, False, conductor_friction, conductor_dynamics),
+                road_class,
+                _join(band_cycles_per_m),
+                _join(speeds_kmh),
+                int(seed),
+                float(distance_m),
+                bool(spectral_only),
+            )
+        )
+
+
+def _columns(names: List[str], raw: bytes) -> Dict[str, np.ndarray]:
+    rows = np.frombuffer(raw, dtype=np.float64).reshape(-1, len(names))
+    return {name: rows[:, k].copy() for k, name in enumerate(names)}
+
+
+def report(
+    vehicle: Union[str, os.PathLike, Vehicle],
+    out: Union[str, os.PathLike],
+    spectral_only: bool = False,
+    conductor_friction: Optional[str] = None,
+    conductor_dynamics: Optional[str] = None,
+) -> int:
+    """``hps report``: writes the whole study to the folder ``out`` (replaced
+    as a whole; an existing folder must be empty or an hps report) and
+    returns the number of files. ``vehicle`` is a file path or a
+    :class:`Vehicle`."""
+    if not isinstance(vehicle, Vehicle):
+        vehicle = Vehicle.from_file(vehicle)
+    source = vehicle.source if vehicle.source is not None else f"<Python Vehicle {vehicle.name!r}>"
+    return _hps.report(
+        vehicle._json,
+        source,
+        os.fspath(out),
+        bool(spectral_only),
+        conductor_friction,
+        conductor_dynamics,
+    )

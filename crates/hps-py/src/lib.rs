@@ -1,0 +1,286 @@
+//! `hps._hps`: the native module of the Python package `hps`. Glue only:
+//! every function takes the vehicle as validated JSON text and the options
+//! as plain values, calls the same building functions of the `hps` library
+//! as the CLI (so the numbers are the CLI's), and returns text (JSON) or
+//! raw little arrays (`bytes` of native-endian f64) that the Python layer
+//! (`python/hps/__init__.py`) turns into numpy arrays and Python objects.
+//!
+//! Errors come back as `hps.HpsError` (a `ValueError`) carrying the CLI's
+//! message, its cause chain joined by `: `. No panic crosses the boundary:
+//! each call runs under `catch_unwind`, and a panic is an `HpsError` too.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::Path;
+
+use anyhow::Result;
+use hps::design::{parse_designs, DesignArgs};
+use hps::{frf_cmd, io, linearise_cmd, report_cmd, simulate_cmd, tables_cmd};
+use hps_model::{Model, Vehicle};
+use hps_road::{AxleInputs, RoadProfile};
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyBytes;
+
+create_exception!(
+    hps,
+    HpsError,
+    PyValueError,
+    "Bad input or a failed computation in hps; the message names the field or \
+     option, the value and the unit, as the command line does."
+);
+
+/// Runs `f`, turning its error or its panic into an `HpsError`.
+fn call<T>(f: impl FnOnce() -> Result<T>) -> PyResult<T> {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(Ok(v)) => Ok(v),
+        Ok(Err(e)) => Err(HpsError::new_err(format!("{e:#}"))),
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            Err(HpsError::new_err(format!(
+                "internal error in hps (please report it): {what}"
+            )))
+        }
+    }
+}
+
+fn vehicle(json: &str) -> Result<Vehicle> {
+    io::parse_vehicle(json)
+}
+
+/// The design options as the Python layer passes them: conductor diameter
+/// (mm), unconnected, conductor friction and dynamics names (the CLI's
+/// design flags, `DesignArgs`).
+type Design = (Option<f64>, bool, Option<String>, Option<String>);
+
+/// The vehicle of `json` with the design options applied.
+fn designed(json: &str, design: &Design) -> Result<Vehicle> {
+    let (diameter_mm, unconnected, friction, dynamics) = design;
+    DesignArgs::from_values(
+        *diameter_mm,
+        *unconnected,
+        friction.as_deref(),
+        dynamics.as_deref(),
+    )?
+    .apply(&vehicle(json)?)
+}
+
+fn f64_bytes<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyBytes> {
+    let mut raw = Vec::with_capacity(values.len() * 8);
+    for v in values {
+        raw.extend_from_slice(&v.to_ne_bytes());
+    }
+    PyBytes::new(py, &raw)
+}
+
+/// Validates vehicle JSON; returns it in hps's canonical form.
+#[pyfunction]
+fn vehicle_from_json(text: &str) -> PyResult<String> {
+    call(|| Ok(vehicle(text)?.to_json_string()))
+}
+
+/// Reads and validates a vehicle file; returns its canonical JSON.
+#[pyfunction]
+fn vehicle_from_file(path: &str) -> PyResult<String> {
+    call(|| Ok(io::read_vehicle(Path::new(path))?.to_json_string()))
+}
+
+/// `hps linearise --json` of the vehicle: the JSON text.
+#[pyfunction]
+fn linearise(vehicle: &str, design: Design, valve: &str, all_outputs: bool) -> PyResult<String> {
+    call(|| {
+        let v = designed(vehicle, &design)?;
+        linearise_cmd::Linearised::new(v, valve, all_outputs)?.export_json()
+    })
+}
+
+/// The tyre-force FRF at `freqs_hz`: (bytes of complex128 `[output, input,
+/// frequency]`, outputs, inputs, output names, input names, method, valve).
+type FrfRaw<'py> = (
+    Bound<'py, PyBytes>,
+    usize,
+    usize,
+    Vec<String>,
+    Vec<String>,
+    String,
+    String,
+);
+
+#[pyfunction]
+fn frf<'py>(
+    py: Python<'py>,
+    vehicle: &str,
+    freqs_hz: Vec<f64>,
+    design: Design,
+    valve: &str,
+) -> PyResult<FrfRaw<'py>> {
+    let (values, p, m, outs, ins, method, valve) = call(|| {
+        let v = designed(vehicle, &design)?;
+        let dm = frf_cmd::DesignModel::new(&v, v.name.clone(), valve)?;
+        let grid = hps_frf::FrequencyGrid::from_hz(freqs_hz)
+            .map_err(|e| anyhow::anyhow!("freqs_hz: {e}"))?;
+        let r = dm.sweep(&grid)?;
+        let (p, m) = (r.outputs().len(), r.inputs().len());
+        let mut values = Vec::with_capacity(2 * p * m * grid.len());
+        for i in 0..p {
+            for j in 0..m {
+                for g in r.get(i, j) {
+                    values.extend([g.re, g.im]);
+                }
+            }
+        }
+        let names = |s: &[hps_lti::Signal]| s.iter().map(|x| x.name.clone()).collect::<Vec<_>>();
+        Ok((
+            values,
+            p,
+            m,
+            names(r.outputs()),
+            names(r.inputs()),
+            r.method().name().to_string(),
+            dm.valve,
+        ))
+    })?;
+    Ok((f64_bytes(py, &values), p, m, outs, ins, method, valve))
+}
+
+/// Runs the vehicle with its design over the inputs `setup` builds (and
+/// their end time); returns the CSV's column names and the rows as
+/// row-major f64 bytes.
+fn simulated<'py, R: RoadProfile>(
+    py: Python<'py>,
+    vehicle: &str,
+    design: &Design,
+    rtol: f64,
+    sample_rate_hz: f64,
+    setup: impl FnOnce(&Model) -> Result<(AxleInputs<R>, f64)>,
+) -> PyResult<(Vec<String>, Bound<'py, PyBytes>)> {
+    let h = call(|| {
+        let model = Model::new(&designed(vehicle, design)?)?;
+        let s = simulate_cmd::sim_settings(rtol, sample_rate_hz)?;
+        let (inputs, t_end) = setup(&model)?;
+        simulate_cmd::run_history(&model, &inputs, t_end, &s)
+    })?;
+    Ok((h.headers, f64_bytes(py, &h.values)))
+}
+
+/// `hps simulate bump`'s histories: (columns, row-major f64 bytes).
+#[pyfunction]
+fn simulate_bump<'py>(
+    py: Python<'py>,
+    vehicle: &str,
+    design: Design,
+    rtol: f64,
+    sample_rate_hz: f64,
+    speed_kmh: f64,
+    height_m: f64,
+    length_m: f64,
+) -> PyResult<(Vec<String>, Bound<'py, PyBytes>)> {
+    simulated(py, vehicle, &design, rtol, sample_rate_hz, |model| {
+        simulate_cmd::bump_inputs(model, speed_kmh, height_m, length_m)
+    })
+}
+
+/// `hps simulate road`'s histories on a synthetic ISO 8608 road.
+#[pyfunction]
+fn simulate_road<'py>(
+    py: Python<'py>,
+    vehicle: &str,
+    design: Design,
+    rtol: f64,
+    sample_rate_hz: f64,
+    speed_kmh: f64,
+    class: &str,
+    band: &str,
+    seed: u64,
+    distance_m: f64,
+) -> PyResult<(Vec<String>, Bound<'py, PyBytes>)> {
+    simulated(py, vehicle, &design, rtol, sample_rate_hz, |model| {
+        let spec = hps_road::RandomRoadSpec {
+            class: simulate_cmd::parse_class(class)?,
+            band: simulate_cmd::parse_band(band)?,
+            length: distance_m,
+            seed,
+        };
+        simulate_cmd::road_inputs(model, &spec, speed_kmh)
+    })
+}
+
+/// `hps table2 --json`: the JSON text.
+#[pyfunction]
+fn table2(vehicle: &str, designs: &str, design: Design) -> PyResult<String> {
+    call(|| {
+        let v = designed(vehicle, &design)?;
+        let t = hps_study::table2(&v, &parse_designs(designs)?, &Default::default())?;
+        io::json_text(&t)
+    })
+}
+
+/// `hps table3 --json`: the JSON text.
+#[pyfunction]
+fn table3(
+    vehicle: &str,
+    designs: &str,
+    design: Design,
+    class: &str,
+    band: &str,
+    speeds_kmh: &str,
+    seed: u64,
+    distance_m: f64,
+    spectral_only: bool,
+) -> PyResult<String> {
+    call(|| {
+        let v = designed(vehicle, &design)?;
+        let settings =
+            tables_cmd::table3_settings(class, band, speeds_kmh, seed, distance_m, spectral_only)?;
+        let t = hps_study::table3(&v, &parse_designs(designs)?, &settings)?;
+        io::json_text(&t)
+    })
+}
+
+/// `hps report`: writes the folder `out` (replaced as a whole, as the CLI
+/// does); returns the number of files.
+#[pyfunction]
+fn report(
+    vehicle: &str,
+    source: &str,
+    out: &str,
+    spectral_only: bool,
+    friction: Option<&str>,
+    dynamics: Option<&str>,
+) -> PyResult<usize> {
+    call(|| {
+        let out = Path::new(out);
+        io::check_folder_target(out)?;
+        let law = hps::design::ConductorLawArgs::from_names(friction, dynamics)?;
+        let (files, _) = report_cmd::build(&self::vehicle(vehicle)?, source, spectral_only, law)?;
+        report_cmd::write(out, files)
+    })
+}
+
+/// Raises a Rust panic inside `call` (tests only: shows that a panic
+/// arrives as `HpsError` and the interpreter lives on).
+#[pyfunction]
+fn _panic_for_test() -> PyResult<()> {
+    call(|| -> Result<()> { panic!("deliberate panic for the test") })
+}
+
+#[pymodule]
+fn _hps(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("HpsError", m.py().get_type::<HpsError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(vehicle_from_json, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicle_from_file, m)?)?;
+    m.add_function(wrap_pyfunction!(linearise, m)?)?;
+    m.add_function(wrap_pyfunction!(frf, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_bump, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_road, m)?)?;
+    m.add_function(wrap_pyfunction!(table2, m)?)?;
+    m.add_function(wrap_pyfunction!(table3, m)?)?;
+    m.add_function(wrap_pyfunction!(report, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,266 @@
+"""The Python package against the command line and against python-control.
+
+Reference of each test: the `hps` binary's own JSON/CSV output for the same
+inputs (the CLI is the specified behaviour; README "Commands"), or
+python-control's independent frequency-response evaluation of the exported
+matrices. Where Python and the CLI run the same computation the numbers
+must be bit-identical (the CLI's JSON and CSV print shortest round-trip
+decimals, so parsing them gives the very f64 values).
+"""
+
+import csv
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import hps
+from conftest import FIXTURE, ROOT
+
+FIX = "fixtures/saglam2016.json"  # as the CLI is given it, from the repository root
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    data = np.array([[float(x) for x in r] for r in body])
+    return {h: data[:, k] for k, h in enumerate(header)}
+
+
+# ---------------------------------------------------------------- Vehicle
+
+
+def test_vehicle_round_trips_and_keeps_every_value_of_the_file():
+    v = hps.Vehicle.from_file(FIXTURE)
+    # Reference: the file itself, parsed by Python's json. Every value it
+    # gives appears unchanged at the same path of to_json().
+    original = json.loads(FIXTURE.read_text())
+    exported = json.loads(v.to_json())
+
+    def walk(a, b, path):
+        if isinstance(a, dict):
+            for k, x in a.items():
+                assert k in b, f"{path}.{k} missing from to_json()"
+                walk(x, b[k], f"{path}.{k}")
+        elif isinstance(a, list):
+            assert len(a) == len(b), path
+            for i, (x, y) in enumerate(zip(a, b)):
+                walk(x, y, f"{path}[{i}]")
+        else:
+            assert a == b, f"{path}: {a!r} != {b!r}"
+
+    walk(original, exported, "")
+    again = hps.Vehicle.from_json(v.to_json())
+    assert again.to_json() == v.to_json()
+    assert v.name == original["name"]
+
+
+# ---------------------------------------------------------------- linearise
+
+
+@pytest.mark.parametrize(
+    "kwargs, flags",
+    [
+        (dict(conductor_diameter_mm=20), ["--conductor-diameter-mm", "20"]),
+        (dict(unconnected=True, valve="tangent"), ["--unconnected", "--valve", "tangent"]),
+        (
+            dict(valve="harmonic:0.1", all_outputs=True, conductor_dynamics="inertance"),
+            ["--valve", "harmonic:0.1", "--all-outputs", "--conductor-dynamics", "inertance"],
+        ),
+    ],
+)
+def test_linearise_equals_the_cli_json_bit_for_bit(cli_json, kwargs, flags):
+    ref = cli_json("linearise", FIX, "--json", *flags)  # reference: hps linearise --json
+    ss = hps.Vehicle.from_file(FIXTURE).linearise(**kwargs)
+    assert ss.json == ref
+    r = ref["state_space"]
+    for name in "ABCDE":
+        expected = np.array(r[name], dtype=float)
+        got = getattr(ss, name)
+        assert got.shape == expected.shape, name
+        assert np.array_equal(got, expected), name  # bit-identical
+    assert ss.state_names == [s["name"] for s in r["states"]]
+    assert ss.input_names == [s["name"] for s in r["inputs"]]
+    assert ss.output_names == [s["name"] for s in r["outputs"]]
+    assert ss.modes == ref["modes"]
+
+
+def test_to_control_matches_python_controls_own_frequency_response(vehicle):
+    control = pytest.importorskip("control")
+    ss = vehicle.linearise(conductor_diameter_mm=20)
+    assert not np.any(ss.E)  # the fixture's tyres are undamped (E = 0)
+    sys_ = ss.to_control()
+    assert list(sys_.state_labels) == ss.state_names
+    assert list(sys_.input_labels) == ss.input_names
+    assert list(sys_.output_labels) == ss.output_names
+    f = np.logspace(-1, np.log10(30.0), 200)
+    # Reference: python-control's evaluation of the same (A, B, C, D).
+    ref = control.frequency_response(sys_, 2 * np.pi * f, squeeze=False).complex
+    got = vehicle.frf(f, conductor_diameter_mm=20)
+    assert got.shape == ref.shape == (3, 3, len(f))
+    # Two methods (hps: modal/Hessenberg; python-control: its own solve) on a
+    # matrix with condition ~1e6: agree to 1e-9 of the largest gain.
+    scale = np.abs(ref).max()
+    assert np.abs(got - ref).max() <= 1e-9 * scale
+
+
+# ---------------------------------------------------------------- frf
+
+
+@pytest.mark.parametrize("design, kwargs", [("20", dict(conductor_diameter_mm=20)), ("unconnected", dict(unconnected=True))])
+def test_frf_equals_the_cli_csv(cli, tmp_path, design, kwargs):
+    cli("frf", FIX, "--designs", design, "--points", "60", "--out", tmp_path)
+    stem = "d20mm" if design == "20" else "unconnected"
+    ref = read_csv(tmp_path / f"frf_{stem}.csv")  # reference: hps frf's CSV
+    f = ref["freq_hz"]
+    g = hps.Vehicle.from_file(FIXTURE).frf(f, **kwargs)
+    assert g.shape == (3, 3, len(f))
+    axles = [a["name"] for a in json.loads(FIXTURE.read_text())["axles"]]
+    assert g.output_names == [f"F_t_{a}" for a in axles]
+    assert g.input_names == [f"z_r_{a}" for a in axles]
+    for i in range(3):
+        for j in range(3):
+            name = f"G{i + 1}{j + 1}"
+            # Same computation, but the CLI's grid is in rad/s and its CSV
+            # prints Hz: 2*pi*f may differ from the CLI's omega by an ulp, so
+            # 1e-12 relative to the largest gain, not bit-identical.
+            scale = np.abs(ref[f"{name}_mag_n_per_m"]).max()
+            assert np.abs(g[i, j].real - ref[f"{name}_re_n_per_m"]).max() <= 1e-12 * scale
+            assert np.abs(g[i, j].imag - ref[f"{name}_im_n_per_m"]).max() <= 1e-12 * scale
+
+
+# ---------------------------------------------------------------- simulate
+
+
+def test_simulate_bump_equals_the_cli_csv_bit_for_bit(cli, tmp_path, vehicle):
+    cli("simulate", "bump", FIX, "--conductor-diameter-mm", "20", "--speed-kmh", "8", "--out", tmp_path)
+    ref = read_csv(tmp_path / "bump.csv")  # reference: hps simulate bump's CSV
+    got = vehicle.simulate_bump(speed_kmh=8, conductor_diameter_mm=20)
+    assert list(got) == list(ref)
+    assert list(got)[:3] == ["time_s", "z_r_F_m", "F_t_F_n"]
+    for k in ref:
+        assert np.array_equal(got[k], ref[k]), k
+
+
+def test_simulate_road_equals_the_cli_csv_bit_for_bit(cli, tmp_path, vehicle):
+    cli(
+        "simulate", "road", FIX, "--unconnected", "--class", "B", "--speed-kmh", "60",
+        "--seed", "7", "--distance-m", "200", "--band-cycles-per-m", "0.02,0.4",
+        "--sample-rate-hz", "100", "--out", tmp_path,
+    )
+    ref = read_csv(tmp_path / "road.csv")  # reference: hps simulate road's CSV
+    got = vehicle.simulate_road(
+        60, road_class="B", seed=7, distance_m=200, band_cycles_per_m=(0.02, 0.4),
+        unconnected=True, sample_rate_hz=100,
+    )
+    assert list(got) == list(ref)
+    for k in ref:
+        assert np.array_equal(got[k], ref[k]), k
+
+
+# ---------------------------------------------------------------- tables
+
+
+def test_table2_equals_the_cli_json(cli, tmp_path, vehicle):
+    out = tmp_path / "t2.json"
+    cli("table2", FIX, "--designs", "30,unconnected", "--json", out)
+    ref = json.loads(out.read_text())  # reference: hps table2 --json
+    assert vehicle.table2(designs=[30, "unconnected"]) == ref
+
+
+def test_table3_equals_the_cli_json(cli, tmp_path, vehicle):
+    spectral = tmp_path / "t3s.json"
+    cli("table3", FIX, "--designs", "10,unconnected", "--speeds-kmh", "60,90", "--spectral-only", "--json", spectral)
+    ref = json.loads(spectral.read_text())  # reference: hps table3 --json
+    assert vehicle.table3(designs=[10, "unconnected"], speeds_kmh=[60, 90], spectral_only=True) == ref
+
+    timed = tmp_path / "t3t.json"
+    cli("table3", FIX, "--designs", "20", "--speeds-kmh", "80", "--distance-m", "150", "--seed", "5", "--json", timed)
+    ref = json.loads(timed.read_text())
+    got = vehicle.table3(designs="20", speeds_kmh=[80], distance_m=150, seed=5)
+    assert got == ref
+    assert got["cells"][0]["time_domain_dlsc_percent"] is not None
+
+
+# ---------------------------------------------------------------- report
+
+
+def test_report_writes_the_cli_report_byte_for_byte(cli, tmp_path):
+    a, b = tmp_path / "cli", tmp_path / "py"
+    cli("report", FIX, "--out", a, "--spectral-only")  # reference: hps report
+    n = hps.report(FIX, b, spectral_only=True)  # FIX relative: run from the root
+    files_a = sorted(p.relative_to(a) for p in a.rglob("*") if p.is_file())
+    files_b = sorted(p.relative_to(b) for p in b.rglob("*") if p.is_file())
+    assert files_a == files_b
+    assert n == len(files_a)
+    for rel in files_a:
+        assert (a / rel).read_bytes() == (b / rel).read_bytes(), rel
+
+
+# ---------------------------------------------------------------- errors
+
+
+def _cli_error(cli, *args):
+    p = cli(*args, check=False)
+    assert p.returncode != 0
+    return p.stderr
+
+
+def test_a_negative_static_load_names_field_value_and_unit_as_the_cli(cli, tmp_path):
+    doc = json.loads(FIXTURE.read_text())
+    doc["axles"][0]["static_load_kg"] = -3500.0
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(doc, indent=2))
+    with pytest.raises(hps.HpsError) as e:
+        hps.Vehicle.from_json(bad.read_text())
+    msg = str(e.value)
+    assert "axles[0].static_load_kg" in msg and "-3500" in msg and "kg" in msg
+    # Reference: the CLI's message for the same file ("caused by: ..." line).
+    stderr = _cli_error(cli, "linearise", bad)
+    cause = [l.strip() for l in stderr.splitlines() if "caused by:" in l][-1]
+    assert cause.removeprefix("caused by: ") in msg
+    # from_file says which file, as the CLI does.
+    with pytest.raises(hps.HpsError, match=r"invalid vehicle file .*bad\.json"):
+        hps.Vehicle.from_file(bad)
+    assert isinstance(e.value, ValueError)
+
+
+@pytest.mark.parametrize(
+    "call, flags, needle",
+    [
+        (lambda v: v.linearise(valve="harmonic:99"), ["--valve", "harmonic:99"], "--valve harmonic = 99: expected a number from 0 to 10 m/s"),
+        (lambda v: v.linearise(valve="wobbly"), ["--valve", "wobbly"], "--valve `wobbly`"),
+        (lambda v: v.linearise(conductor_diameter_mm=500), None, "--conductor-diameter-mm = 500: expected a number from 0.1 to 200 mm"),
+        (lambda v: v.linearise(conductor_friction="turbulent"), None, "--conductor-friction `turbulent`: expected one of laminar, all-regime"),
+        (lambda v: v.table3(designs=[20, 20.0000000001]), None, "repeats"),
+        (lambda v: v.simulate_bump(height_m=2.0), None, "--height-m = 2: expected a number from 0.001 to 0.5 m"),
+        (lambda v: v.frf([5.0, 1.0]), None, "freqs_hz"),
+    ],
+)
+def test_bad_options_raise_hps_error_with_the_cli_message(cli, vehicle, call, flags, needle):
+    with pytest.raises(hps.HpsError) as e:
+        call(vehicle)
+    assert needle in str(e.value)
+    if flags is not None:
+        # The same message as the CLI's for the same flag value.
+        assert needle in _cli_error(cli, "linearise", FIX, *flags)
+
+
+def test_a_panic_becomes_hps_error_and_the_interpreter_lives_on():
+    # In a child interpreter, so that a crash would show as its exit status.
+    code = (
+        "import hps, hps._hps as n\n"
+        "try:\n    n._panic_for_test()\n"
+        "except hps.HpsError as e:\n    print('caught:', e)\n"
+        "print('alive')\n"
+    )
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "caught: internal error in hps" in p.stdout
+    assert "deliberate panic" in p.stdout
+    assert p.stdout.strip().endswith("alive")
