@@ -30,9 +30,10 @@ create_exception!(
      option, the value and the unit, as the command line does."
 );
 
-/// Runs `f`, turning its error or its panic into an `HpsError`.
-fn call<T>(f: impl FnOnce() -> Result<T>) -> PyResult<T> {
-    match catch_unwind(AssertUnwindSafe(f)) {
+/// Runs `f` without holding the GIL (other Python threads go on during a
+/// long study), turning its error or its panic into an `HpsError`.
+fn call<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T> + Send) -> PyResult<T> {
+    match py.detach(|| catch_unwind(AssertUnwindSafe(f))) {
         Ok(Ok(v)) => Ok(v),
         Ok(Err(e)) => Err(HpsError::new_err(format!("{e:#}"))),
         Err(payload) => {
@@ -79,20 +80,28 @@ fn f64_bytes<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyBytes> {
 
 /// Validates vehicle JSON; returns it in hps's canonical form.
 #[pyfunction]
-fn vehicle_from_json(text: &str) -> PyResult<String> {
-    call(|| Ok(vehicle(text)?.to_json_string()))
+fn vehicle_from_json(py: Python<'_>, text: &str) -> PyResult<String> {
+    call(py, || Ok(vehicle(text)?.to_json_string()))
 }
 
 /// Reads and validates a vehicle file; returns its canonical JSON.
 #[pyfunction]
-fn vehicle_from_file(path: &str) -> PyResult<String> {
-    call(|| Ok(io::read_vehicle(Path::new(path))?.to_json_string()))
+fn vehicle_from_file(py: Python<'_>, path: &str) -> PyResult<String> {
+    call(py, || {
+        Ok(io::read_vehicle(Path::new(path))?.to_json_string())
+    })
 }
 
 /// `hps linearise --json` of the vehicle: the JSON text.
 #[pyfunction]
-fn linearise(vehicle: &str, design: Design, valve: &str, all_outputs: bool) -> PyResult<String> {
-    call(|| {
+fn linearise(
+    py: Python<'_>,
+    vehicle: &str,
+    design: Design,
+    valve: &str,
+    all_outputs: bool,
+) -> PyResult<String> {
+    call(py, || {
         let v = designed(vehicle, &design)?;
         linearise_cmd::Linearised::new(v, valve, all_outputs)?.export_json()
     })
@@ -118,7 +127,7 @@ fn frf<'py>(
     design: Design,
     valve: &str,
 ) -> PyResult<FrfRaw<'py>> {
-    let (values, p, m, outs, ins, method, valve) = call(|| {
+    let (values, p, m, outs, ins, method, valve) = call(py, || {
         let v = designed(vehicle, &design)?;
         let dm = frf_cmd::DesignModel::new(&v, v.name.clone(), valve)?;
         let grid = hps_frf::FrequencyGrid::from_hz(freqs_hz)
@@ -156,9 +165,9 @@ fn simulated<'py, R: RoadProfile>(
     design: &Design,
     rtol: f64,
     sample_rate_hz: f64,
-    setup: impl FnOnce(&Model) -> Result<(AxleInputs<R>, f64)>,
+    setup: impl FnOnce(&Model) -> Result<(AxleInputs<R>, f64)> + Send,
 ) -> PyResult<(Vec<String>, Bound<'py, PyBytes>)> {
-    let h = call(|| {
+    let h = call(py, || {
         let model = Model::new(&designed(vehicle, design)?)?;
         let s = simulate_cmd::sim_settings(rtol, sample_rate_hz)?;
         let (inputs, t_end) = setup(&model)?;
@@ -211,8 +220,8 @@ fn simulate_road<'py>(
 
 /// `hps table2 --json`: the JSON text.
 #[pyfunction]
-fn table2(vehicle: &str, designs: &str, design: Design) -> PyResult<String> {
-    call(|| {
+fn table2(py: Python<'_>, vehicle: &str, designs: &str, design: Design) -> PyResult<String> {
+    call(py, || {
         let v = designed(vehicle, &design)?;
         let t = hps_study::table2(&v, &parse_designs(designs)?, &Default::default())?;
         io::json_text(&t)
@@ -222,6 +231,7 @@ fn table2(vehicle: &str, designs: &str, design: Design) -> PyResult<String> {
 /// `hps table3 --json`: the JSON text.
 #[pyfunction]
 fn table3(
+    py: Python<'_>,
     vehicle: &str,
     designs: &str,
     design: Design,
@@ -232,7 +242,7 @@ fn table3(
     distance_m: f64,
     spectral_only: bool,
 ) -> PyResult<String> {
-    call(|| {
+    call(py, || {
         let v = designed(vehicle, &design)?;
         let settings =
             tables_cmd::table3_settings(class, band, speeds_kmh, seed, distance_m, spectral_only)?;
@@ -245,6 +255,7 @@ fn table3(
 /// does); returns the number of files.
 #[pyfunction]
 fn report(
+    py: Python<'_>,
     vehicle: &str,
     source: &str,
     out: &str,
@@ -252,7 +263,7 @@ fn report(
     friction: Option<&str>,
     dynamics: Option<&str>,
 ) -> PyResult<usize> {
-    call(|| {
+    call(py, || {
         let out = Path::new(out);
         io::check_folder_target(out)?;
         let law = hps::design::ConductorLawArgs::from_names(friction, dynamics)?;
@@ -264,8 +275,10 @@ fn report(
 /// Raises a Rust panic inside `call` (tests only: shows that a panic
 /// arrives as `HpsError` and the interpreter lives on).
 #[pyfunction]
-fn _panic_for_test() -> PyResult<()> {
-    call(|| -> Result<()> { panic!("deliberate panic for the test") })
+fn _panic_for_test(py: Python<'_>) -> PyResult<()> {
+    call(py, || -> Result<()> {
+        panic!("deliberate panic for the test")
+    })
 }
 
 #[pymodule]
