@@ -163,10 +163,10 @@ fn write_extras(
         set.add(p, hps_report::csv(table))?;
     }
     if let Some(p) = json {
-        set.add(p, serde_json::to_string_pretty(value)? + "\n")
+        set.add(p, io::json_text(value)?)
             .context("--csv and --json name the same file")?;
     }
-    if set.len() > 0 {
+    if !set.is_empty() {
         set.commit()
             .context("--csv/--json: the table files were not written")?;
     }
