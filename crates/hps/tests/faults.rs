@@ -610,8 +610,8 @@ fn a_report_without_conductors_says_what_it_left_out() {
         .contains("no conductors"));
 }
 
-/// A connected two-axle truck (the fixture's tandem alone): the report has
-/// no Fig. 3 and plots the panels that exist, instead of indexing a third axle.
+/// A connected two-axle truck (the fixture's tandem alone): the report
+/// plots the panels that exist (its group's), instead of indexing a third axle.
 #[test]
 fn a_report_on_two_axles_plots_the_panels_that_exist() {
     let d = scratch("two");
@@ -629,7 +629,10 @@ fn a_report_on_two_axles_plots_the_panels_that_exist() {
     let o = hps(&["report", s(&v), "--out", s(&out), "--spectral-only"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(!stderr(&o).contains("panicked"));
-    assert!(!out.join("frf/fig3.svg").exists());
+    // Fig. 3 shows the first group's panels: here G11, G12, G21, G22 (no third axle).
+    let fig3 = std::fs::read_to_string(out.join("frf/fig3.svg")).unwrap();
+    assert!(fig3.contains("G12") && fig3.contains("G22"), "{fig3}");
+    assert!(!fig3.contains("G33") && !fig3.contains("G23"));
     assert!(out.join("frf/inertance_G22.svg").is_file());
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     for r in hps_report::referenced_files(&html) {
