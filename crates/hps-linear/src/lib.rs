@@ -119,6 +119,24 @@ impl ValveLinearisation {
         })
     }
 
+    /// Every equivalent resistance this linearisation gives `model`: the
+    /// valves' ([`ValveLinearisation::resistances`]) and the conductors'
+    /// ([`ValveLinearisation::conductor_resistances`]), computed once. An
+    /// iteration that needs them (the stochastic fixed point) and then
+    /// linearises passes them to [`linearise_equivalent`] or
+    /// [`linearise_ports_equivalent`] instead of having them computed again
+    /// (a conductor's Gaussian equivalent is a quadrature).
+    ///
+    /// # Errors
+    /// Amplitudes of the wrong number or not finite and non-negative.
+    pub fn equivalent(&self, model: &Model) -> Result<EquivalentResistances, LinearError> {
+        Ok(EquivalentResistances {
+            units: self.resistances(model)?,
+            conductors: self.conductor_resistances(model)?,
+            valve: self.clone(),
+        })
+    }
+
     /// A one-line description for reports, e.g. `harmonic (q̂ = …)`.
     pub fn describe(&self) -> String {
         let list = |v: &[f64]| {
@@ -138,6 +156,30 @@ impl ValveLinearisation {
                 format!("stochastic (valve-flow std devs [{}] m^3/s)", list(s))
             }
         }
+    }
+}
+
+/// A [`ValveLinearisation`] with the resistances it gives one model
+/// (built by [`ValveLinearisation::equivalent`], so the two always agree).
+#[derive(Clone, Debug, PartialEq)]
+pub struct EquivalentResistances {
+    valve: ValveLinearisation,
+    units: Vec<f64>,
+    conductors: Vec<f64>,
+}
+
+impl EquivalentResistances {
+    /// The linearisation these resistances come from.
+    pub fn valve(&self) -> &ValveLinearisation {
+        &self.valve
+    }
+    /// Equivalent valve resistance per unit, Pa s/m³.
+    pub fn units(&self) -> &[f64] {
+        &self.units
+    }
+    /// Equivalent quasi-steady resistance per conductor, Pa s/m³.
+    pub fn conductors(&self) -> &[f64] {
+        &self.conductors
     }
 }
 
@@ -351,7 +393,22 @@ pub fn linearise(
     valve: &ValveLinearisation,
     outputs: OutputSet,
 ) -> Result<Linearisation, LinearError> {
-    build(model, valve, outputs, UnsteadyForm::Fitted)
+    build(
+        model,
+        &valve.equivalent(model)?,
+        outputs,
+        UnsteadyForm::Fitted,
+    )
+}
+
+/// [`linearise`] with the resistances already computed (`equivalent` must
+/// come from [`ValveLinearisation::equivalent`] on the same `model`).
+pub fn linearise_equivalent(
+    model: &Model,
+    equivalent: &EquivalentResistances,
+    outputs: OutputSet,
+) -> Result<Linearisation, LinearError> {
+    build(model, equivalent, outputs, UnsteadyForm::Fitted)
 }
 
 /// Like [`linearise`], but unsteady conductors are in the inertance form
@@ -363,18 +420,33 @@ pub fn linearise_ports(
     valve: &ValveLinearisation,
     outputs: OutputSet,
 ) -> Result<Linearisation, LinearError> {
-    build(model, valve, outputs, UnsteadyForm::Ports)
+    build(
+        model,
+        &valve.equivalent(model)?,
+        outputs,
+        UnsteadyForm::Ports,
+    )
+}
+
+/// [`linearise_ports`] with the resistances already computed (`equivalent`
+/// must come from [`ValveLinearisation::equivalent`] on the same `model`).
+pub fn linearise_ports_equivalent(
+    model: &Model,
+    equivalent: &EquivalentResistances,
+    outputs: OutputSet,
+) -> Result<Linearisation, LinearError> {
+    build(model, equivalent, outputs, UnsteadyForm::Ports)
 }
 
 fn build(
     model: &Model,
-    valve: &ValveLinearisation,
+    equivalent: &EquivalentResistances,
     outputs: OutputSet,
     form: UnsteadyForm,
 ) -> Result<Linearisation, LinearError> {
-    let resistance = valve.resistances(model)?;
-    let conductor_resistance = valve.conductor_resistances(model)?;
-    let so = second_order(model, &resistance, &conductor_resistance);
+    let valve = &equivalent.valve;
+    let resistance = &equivalent.units;
+    let so = second_order(model, resistance, &equivalent.conductors);
     let lay = &model.layout;
     let (np, nq, na) = (lay.n_mech(), lay.n_coords(), model.axles.len());
     let (ny, n_ports) = match form {

@@ -20,6 +20,8 @@
 //! anchor moves on (the integrator's `accepted` hook), so the states stay
 //! consistent with the integrated flow.
 
+use std::cell::RefCell;
+
 use hps_model::Model;
 
 /// The anchored weighting-function states of every unsteady conductor.
@@ -39,6 +41,13 @@ pub(crate) struct Weighting {
     y0: Vec<f64>,
     /// Scratch for the next anchor's states.
     y_next: Vec<f64>,
+    /// The distinct rates (by bits): conductors of the same law share
+    /// theirs, so `phi12` is evaluated once per distinct rate and step.
+    distinct: Vec<f64>,
+    /// Per term, the index of its rate in `distinct`.
+    rate_index: Vec<usize>,
+    /// Scratch: `phi12` of each distinct rate at the current `τ`.
+    phi: RefCell<Vec<(f64, f64, f64)>>,
 }
 
 /// `e^{−z}`, `φ1(z) = (1 − e^{−z}) / z` and `φ2(z) = (z − 1 + e^{−z}) / z²`,
@@ -70,6 +79,19 @@ impl Weighting {
             }
         }
         let nc = flow_index.len();
+        let mut distinct: Vec<f64> = Vec::new();
+        let rate_index = rate
+            .iter()
+            .map(|&b: &f64| {
+                distinct
+                    .iter()
+                    .position(|d| d.to_bits() == b.to_bits())
+                    .unwrap_or_else(|| {
+                        distinct.push(b);
+                        distinct.len() - 1
+                    })
+            })
+            .collect();
         Weighting {
             flow_index,
             n_terms: lay.n_terms,
@@ -80,6 +102,9 @@ impl Weighting {
             t0: 0.0,
             q0: vec![0.0; nc],
             qd0: vec![0.0; nc],
+            phi: RefCell::new(vec![(0.0, 0.0, 0.0); distinct.len()]),
+            distinct,
+            rate_index,
         }
     }
 
@@ -91,15 +116,19 @@ impl Weighting {
     /// Writes the weighting states at time `t` for the ODE state `x` into `y`.
     pub(crate) fn states_at(&self, t: f64, x: &[f64], y: &mut [f64]) {
         let tau = (t - self.t0).max(0.0);
+        if tau == 0.0 {
+            y[..self.y0.len()].copy_from_slice(&self.y0);
+            return;
+        }
+        let mut phi = self.phi.borrow_mut();
+        for (p, &b) in phi.iter_mut().zip(&self.distinct) {
+            *p = phi12(b * tau);
+        }
         for (c, &k) in self.flow_index.iter().enumerate() {
             let (q0, qd0) = (self.q0[c], self.qd0[c]);
             let dq = x[k] - q0;
             for i in c * self.n_terms..(c + 1) * self.n_terms {
-                if tau == 0.0 {
-                    y[i] = self.y0[i];
-                    continue;
-                }
-                let (decay, p1, p2) = phi12(self.rate[i] * tau);
+                let (decay, p1, p2) = phi[self.rate_index[i]];
                 y[i] = decay * self.y0[i]
                     + self.weight[i] * (qd0 * tau * p1 + 2.0 * (dq - qd0 * tau) * p2);
             }

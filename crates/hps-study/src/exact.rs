@@ -7,7 +7,10 @@
 //! weighting-function states (those serve the time domain and the export).
 
 use hps_frf::{FrequencyGrid, FrfEvaluator, FrfOptions, Port, PortClosure};
-use hps_linear::{linearise, linearise_ports, Linearisation, OutputSet, ValveLinearisation};
+use hps_linear::{
+    linearise_equivalent, linearise_ports_equivalent, EquivalentResistances, Linearisation,
+    OutputSet, ValveLinearisation,
+};
 use hps_lti::StateSpace;
 use hps_model::Model;
 
@@ -37,11 +40,25 @@ impl ExactModel {
         outputs: OutputSet,
         rows: Option<&[usize]>,
     ) -> Result<Self, StudyError> {
+        Self::with_equivalent(model, &valve.equivalent(model)?, outputs, rows)
+    }
+
+    /// [`ExactModel::new`] with the linearisation's resistances already
+    /// computed (from [`ValveLinearisation::equivalent`] on `model`).
+    ///
+    /// # Errors
+    /// Those of the linearisation.
+    pub fn with_equivalent(
+        model: &Model,
+        equivalent: &EquivalentResistances,
+        outputs: OutputSet,
+        rows: Option<&[usize]>,
+    ) -> Result<Self, StudyError> {
         let unsteady = !model.layout.unsteady.is_empty();
         let lin = if unsteady {
-            linearise_ports(model, valve, outputs)?
+            linearise_ports_equivalent(model, equivalent, outputs)?
         } else {
-            linearise(model, valve, outputs)?
+            linearise_equivalent(model, equivalent, outputs)?
         };
         let n_requested = lin.state_space.n_outputs() - lin.ports.len();
         let rows: Vec<usize> = match rows {

@@ -95,18 +95,19 @@ pub fn spectral_load_sharing(
     valve: &ValveChoice,
     quad: &QuadConfig,
 ) -> Result<SpectralLoadSharing, StudyError> {
-    let (valve, stochastic) = match valve {
+    let (equivalent, stochastic) = match valve {
         ValveChoice::StochasticAtRoad(s) => {
             let fp = stochastic_linearisation(model, road, s)?;
-            (fp.valve.clone(), Some(fp))
+            (fp.equivalent.clone(), Some(fp))
         }
-        ValveChoice::Fixed(v) => (v.clone(), None),
+        ValveChoice::Fixed(v) => (v.equivalent(model)?, None),
     };
+    let valve = equivalent.valve();
     let outputs = OutputSet {
         valve_flows: true,
         ..OutputSet::default()
     };
-    let exact = ExactModel::new(model, &valve, outputs, None)?;
+    let exact = ExactModel::with_equivalent(model, &equivalent, outputs, None)?;
     let na = model.axles.len();
     let nu = model.units.len();
     let mut resp = DelayedResponse::new(exact.evaluator()?, axle_delays(model, road))?;
@@ -179,7 +180,7 @@ pub fn spectral_load_sharing(
         vehicle: model.vehicle.name.clone(),
         road: road.summary(),
         valve_description: valve.describe(),
-        valve_resistance_pa_s_per_m3: valve.resistances(model)?,
+        valve_resistance_pa_s_per_m3: equivalent.units().to_vec(),
         stochastic,
         axles: model
             .axles

@@ -18,7 +18,7 @@
 //! `A_p σ_δ̇`: the conductor carries the rest.
 
 use faer::c64;
-use hps_linear::{OutputSet, ValveLinearisation};
+use hps_linear::{EquivalentResistances, OutputSet, ValveLinearisation};
 use hps_metrics::{integrate, QuadConfig, QuadStatus};
 use hps_model::Model;
 use serde::Serialize;
@@ -104,6 +104,10 @@ pub struct StochasticLinearisation {
     /// The valve linearisation to use: `Stochastic(σ_q)` at the fixed point.
     #[serde(skip)]
     pub valve: ValveLinearisation,
+    /// `valve` with the resistances it gives the model (for linearising
+    /// again without recomputing them).
+    #[serde(skip)]
+    pub equivalent: EquivalentResistances,
     /// [`ValveLinearisation::describe`] of `valve`.
     pub valve_description: String,
     pub road: RoadSummary,
@@ -138,6 +142,16 @@ pub fn valve_flow_sigma(
     valve: &ValveLinearisation,
     quad: &QuadConfig,
 ) -> Result<(Vec<f64>, QuadStatus), StudyError> {
+    flow_sigma(model, road, &valve.equivalent(model)?, quad)
+}
+
+/// [`valve_flow_sigma`] with the linearisation's resistances given.
+fn flow_sigma(
+    model: &Model,
+    road: &RoadSpectrum,
+    equivalent: &EquivalentResistances,
+    quad: &QuadConfig,
+) -> Result<(Vec<f64>, QuadStatus), StudyError> {
     let outputs = OutputSet {
         valve_flows: true,
         conductor_flows: true,
@@ -154,7 +168,7 @@ pub fn valve_flow_sigma(
     // flows; σ is returned valves first, then (if needed) conductors.
     let n_cond = model.conductors.len();
     let rows: Vec<usize> = (na + n_cond..na + n_cond + nu).chain(na..na + nc).collect();
-    let exact = ExactModel::new(model, valve, outputs, Some(&rows))?;
+    let exact = ExactModel::with_equivalent(model, equivalent, outputs, Some(&rows))?;
     let mut resp = DelayedResponse::new(exact.evaluator()?, axle_delays(model, road))?;
     let band = frequency_band(road)?;
     let hints = resp.hints_hz(&band);
@@ -219,35 +233,32 @@ pub fn stochastic_linearisation(
                 .map(|c| model.units[c.from].area * v0),
         );
     }
-    let resist = |s: &[f64]| -> Vec<f64> {
-        s.iter()
-            .enumerate()
-            .map(|(k, s)| {
-                if k < nu {
-                    model.units[k].valve.stochastic_resistance(*s)
-                } else {
-                    model.conductors[k - nu].law.stochastic_resistance(*s)
-                }
-            })
+    // The resistances of σ, computed once per iterate: the change test of
+    // one iteration and the linear model of the next use the same values
+    // (a conductor's Gaussian equivalent is a quadrature). `resist` lists
+    // the valves, then the conductors whose σ the iteration carries.
+    let equivalent = |s: &[f64]| ValveLinearisation::Stochastic(s.to_vec()).equivalent(model);
+    let nc = sigma.len() - nu;
+    let resist = |e: &EquivalentResistances| -> Vec<f64> {
+        e.units()
+            .iter()
+            .chain(&e.conductors()[..nc])
+            .copied()
             .collect()
     };
+    let mut eq = equivalent(&sigma)?;
     let mut history = Vec::new();
     let mut converged = false;
     let mut change = f64::INFINITY;
     for _ in 0..settings.max_iterations {
-        let r = resist(&sigma);
-        let (sigma_hat, _) = valve_flow_sigma(
-            model,
-            road,
-            &ValveLinearisation::Stochastic(sigma.clone()),
-            &settings.quad,
-        )?;
+        let (sigma_hat, _) = flow_sigma(model, road, &eq, &settings.quad)?;
         let next: Vec<f64> = sigma
             .iter()
             .zip(&sigma_hat)
             .map(|(s, h)| s + settings.relaxation * (h - s))
             .collect();
-        let r_next = resist(&next);
+        let eq_next = equivalent(&next)?;
+        let (r, r_next) = (resist(&eq), resist(&eq_next));
         change = r
             .iter()
             .zip(&r_next)
@@ -259,6 +270,7 @@ pub fn stochastic_linearisation(
             relative_change: change,
         });
         sigma = next;
+        eq = eq_next;
         if change < settings.rel_tol {
             converged = true;
             break;
@@ -267,8 +279,9 @@ pub fn stochastic_linearisation(
     let valve = ValveLinearisation::Stochastic(sigma.clone());
     Ok(StochasticLinearisation {
         valve_description: valve.describe(),
-        resistance_pa_s_per_m3: resist(&sigma),
+        resistance_pa_s_per_m3: resist(&eq),
         valve,
+        equivalent: eq,
         road: road.summary(),
         units: model
             .units
