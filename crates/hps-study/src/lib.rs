@@ -34,11 +34,11 @@ pub use error::StudyError;
 pub use exact::ExactModel;
 pub use road::{RoadSpectrum, RoadSummary};
 pub use sizing::{
-    optimise_weighted, pareto, semi_active_schedule, sizing_measures, BumpMeasures,
-    ConstraintValue, DynamicMeasure, FrontDrop, FrontPoint, Normalisation, Schedule, ScheduleRow,
-    ScheduleSettings, SizingBounds, SizingError, SizingFront, SizingMeasures, SizingSettings,
-    StaticMeasure, WeightedOptimum, DIAMETER_SCALE_M, GAS_VOLUME_SCALE_M3, NORMALISATION_FLOOR,
-    SIZING_ANCHOR_WEIGHT, VALVE_AREA_SCALE_M2,
+    optimise_weighted, pareto, semi_active_schedule, sized_groups, sizing_measures, BumpMeasures,
+    ConstraintValue, DynamicMeasure, FrontDrop, FrontPoint, GroupMeasures, Normalisation, Schedule,
+    ScheduleRow, ScheduleSettings, Sizing, SizingBounds, SizingError, SizingFront, SizingMeasures,
+    SizingProgress, SizingSettings, SizingStudy, StaticMeasure, WeightedOptimum, DIAMETER_SCALE_M,
+    GAS_VOLUME_SCALE_M3, NORMALISATION_FLOOR, SIZING_ANCHOR_WEIGHT, VALVE_AREA_SCALE_M2,
 };
 pub use spectral::{
     spectral_load_sharing, SpectralAxle, SpectralGroup, SpectralLoadSharing, ValveChoice,

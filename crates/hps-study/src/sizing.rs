@@ -1,4 +1,4 @@
-//! Sizing the tandem conductor by optimisation: the static-versus-dynamic
+//! Sizing the conductors by optimisation: the static-versus-dynamic
 //! load-sharing trade-off of the paper's conclusion (MODEL §4.4), solved with
 //! the SCP solver of hps-optim on clarabel.
 //!
@@ -11,22 +11,39 @@
 //! to the tandem. The caller gives the bounds; the box scales are fixed
 //! typical sizes ([`DIAMETER_SCALE_M`], …), not the box widths.
 //!
-//! # Measures (of the vehicle's first axle group, the tandem)
+//! # Measures (of every axle group a conductor reaches)
+//! The measured groups are [`sized_groups`]: every group with a unit at an
+//! end of some conductor (the paper's truck: its one group, the tandem; the
+//! six-axle fixture: the front pair and the tridem; a group no conductor
+//! reaches is left out, its sharing does not depend on `d` through its own
+//! units). With one such group the measures are exactly that group's, as
+//! they always were.
 //! - **static** `s(x)`, dimensionless fraction, by default
 //!   [`StaticMeasure::BumpPeakImbalance`]: over the 5 km/h speed bump of
-//!   Table 2, `s = (max_i F̂_i − min_i F̂_i) / mean_i F̂_i` of the peak tyre
-//!   forces `F̂_i` of the group; for the tandem `|F̂_M − F̂_R| / mean(F̂_M, F̂_R)`.
+//!   Table 2, `s_g = (max_i F̂_i − min_i F̂_i) / mean_i F̂_i` of the peak tyre
+//!   forces `F̂_i` of group `g`; for the tandem `|F̂_M − F̂_R| / mean(F̂_M, F̂_R)`.
+//!   With several groups `s = max_g s_g`, the worst-shared group: `s_g` is
+//!   already the largest of the smooth signed pair differences
+//!   `(F̂_i − F̂_j)/mean`, so `s` is the largest of all groups' pairs (one
+//!   minimax, no new non-smoothness). A mean over groups would let one
+//!   group's good sharing hide another's bad one on the bump.
 //!   The alternative [`StaticMeasure::KerbLsc`] is `max_i |LSC_i − 1|` of the
-//!   true static load-sharing coefficient under a kerb (`solve_statics`). It is
+//!   true static load-sharing coefficient under a kerb (`solve_statics`),
+//!   over the axles of every measured group. It is
 //!   exactly 0 (LSC = 1) for *every* connected diameter, because the conductor
 //!   equalises the static pressures (the equaliser makes the truck statically
 //!   determinate): it cannot trade off against `d`, which is why the bump
 //!   measure is the default. Only the unconnected truck has a kerb LSC ≠ 1.
-//! - **dynamic** `D(x)`, in **%**: the spectral tandem DLSC (MODEL §3.10) under
-//!   the stochastic valve linearisation re-solved at each road and speed, on
-//!   ISO 8608 class `road_class` over `band`, either the mean over
-//!   `speeds_kmh` ([`DynamicMeasure::Mean`], the default) or the worst
-//!   ([`DynamicMeasure::Worst`], a minimax solved in epigraph form).
+//! - **dynamic** `D(x)`, in **%**: the spectral DLSC of each group (MODEL
+//!   §3.10) under the stochastic valve linearisation re-solved at each road
+//!   and speed, on ISO 8608 class `road_class` over `band`; either the mean
+//!   over the groups and `speeds_kmh` ([`DynamicMeasure::Mean`], the
+//!   default: a random road loads every group at once, and the mean keeps
+//!   `D` smooth) or the worst group at the worst speed
+//!   ([`DynamicMeasure::Worst`], a minimax over every group and speed solved
+//!   in epigraph form). [`SizingMeasures::dlsc_percent`] holds the groups'
+//!   mean (or worst) at each speed, [`SizingMeasures::groups`] each group's
+//!   own values.
 //!
 //! # Constraints (all from the same bump run)
 //! - conductor Reynolds number: `max_t Re(t) ≤ max_reynolds` (2300 by
@@ -55,13 +72,25 @@
 //! the best result (an ε-point of a front from its one best candidate; see
 //! [`SizingSettings::starts`]).
 //!
+//! # One sizing, one cache
+//! A [`Sizing`] holds the vehicle, the settings and a cache of evaluated
+//! designs shared by its drivers (the weighted optimum, the front and the
+//! schedule, which all start from the same grid); [`Sizing::study`] runs the
+//! three in parallel after evaluating that grid once. The cache returns the
+//! very measures an evaluation computes, so every result is bit-identical to
+//! the free functions' ([`optimise_weighted`], [`pareto`],
+//! [`semi_active_schedule`]), which build a `Sizing` each; each result's
+//! `evaluations` counts the designs its driver needed, wherever they were
+//! computed. Progress (designs evaluated, solves finished) goes to a
+//! callback ([`Sizing::with_progress`]); the crate does no IO.
+//!
 //! Peak forces, Re and strokes are read from the run sampled at 1 kHz and
 //! refined by a parabola through the largest sample and its neighbours, so
 //! they are smooth in `x` to about 1e-8 relative (plain sample maxima jump as
 //! the peak moves between samples); the SCP's finite-difference step is
 //! chosen for that accuracy (see [`SizingSettings::default`]).
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -124,6 +153,10 @@ pub enum SizingError {
     /// The base vehicle has no conductor, so there is no diameter to size.
     #[error("vehicle {vehicle:?} has no conductor: there is no diameter to size")]
     NoConductor { vehicle: String },
+    /// No axle group has a unit at an end of a conductor: no group's load
+    /// sharing depends on the diameter.
+    #[error("vehicle {vehicle:?}: no axle group has a unit at an end of a conductor, so there is no group whose load sharing the diameter sizes")]
+    NoSizedGroup { vehicle: String },
     /// A design reported as a result could not be evaluated completely.
     #[error("{design}: the measures could not be evaluated ({why}); no result is reported from an incomplete evaluation")]
     Evaluation { design: String, why: String },
@@ -449,7 +482,21 @@ impl SizingSettings {
             }
             .into());
         }
+        if sized_groups(base).is_empty() {
+            return Err(SizingError::NoSizedGroup {
+                vehicle: base.name.clone(),
+            });
+        }
         Ok(())
+    }
+
+    /// The SCP solves [`Sizing::study`] runs at most with a front of
+    /// `n_points` (a progress bar's length): the weighted optimum's and
+    /// each anchor's starts, one per interior point of the front, the best
+    /// fixed diameter's starts and one per schedule row.
+    pub fn study_solves(&self, n_points: usize) -> usize {
+        let classes = self.schedule.classes.len().max(1);
+        4 * self.starts + n_points.saturating_sub(2) + classes * self.speeds_kmh.len()
     }
 
     /// The design box with the fixed scales ([`DIAMETER_SCALE_M`], …).
@@ -514,9 +561,13 @@ pub struct BumpMeasures {
     pub stop_reason: String,
     /// Peak tyre force per axle, N (parabolic refinement of the samples).
     pub peak_tyre_force_n: Vec<f64>,
-    /// `(F̂_first − F̂_last) / mean` over the group, signed (fraction): which
-    /// tandem axle peaks higher.
+    /// `(F̂_first − F̂_last) / mean` over the first sized group, signed
+    /// (fraction): which end of the group peaks higher (every group's is in
+    /// [`GroupMeasures::signed_imbalance`]).
     pub signed_imbalance: f64,
+    /// The same for every sized group, in order.
+    #[serde(skip)]
+    pub(crate) group_signed_imbalance: Vec<f64>,
     /// Highest Reynolds number per conductor (dimensionless).
     pub max_reynolds: Vec<f64>,
     /// Smallest and largest stroke per unit, m (compression positive).
@@ -547,14 +598,21 @@ pub struct SizingMeasures {
     pub static_measure: f64,
     /// The bump run (None if the model could not be built).
     pub bump: Option<BumpMeasures>,
-    /// Static LSC per group axle under the kerb, with [`StaticMeasure::KerbLsc`].
+    /// Static LSC per axle of the sized groups (group by group) under the
+    /// kerb, with [`StaticMeasure::KerbLsc`].
     pub kerb_lsc: Option<Vec<f64>>,
     /// Speeds of `dlsc_percent`, km/h.
     pub speeds_kmh: Vec<f64>,
-    /// Spectral tandem DLSC at each speed, %.
+    /// Spectral DLSC at each speed, %: the group's, or with several sized
+    /// groups their mean ([`DynamicMeasure::Mean`]) or largest
+    /// ([`DynamicMeasure::Worst`]).
     pub dlsc_percent: Vec<f64>,
     /// The dynamic measure (mean or worst of `dlsc_percent`), %.
     pub dynamic_percent: f64,
+    /// Each sized group's own measures, when there are several (with one
+    /// group they are the totals above and are left out).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub groups: Vec<GroupMeasures>,
     /// Every stochastic fixed point converged.
     pub stochastic_converged: bool,
     /// The bump constraints.
@@ -566,6 +624,10 @@ pub struct SizingMeasures {
     /// Signed pieces whose maximum is the static measure.
     #[serde(skip)]
     static_components: Vec<f64>,
+    /// Every group's DLSC at every speed (speed-major): the pieces of the
+    /// worst-case dynamic measure.
+    #[serde(skip)]
+    dynamic_pieces: Vec<f64>,
 }
 
 impl SizingMeasures {
@@ -586,8 +648,76 @@ impl SizingMeasures {
     fn dynamic_components(&self, how: DynamicMeasure) -> Vec<f64> {
         match how {
             DynamicMeasure::Mean => vec![self.dynamic_percent],
-            DynamicMeasure::Worst => self.dlsc_percent.clone(),
+            DynamicMeasure::Worst => self.dynamic_pieces.clone(),
         }
+    }
+}
+
+/// One sized group's part of [`SizingMeasures`] (vehicles with several
+/// sized groups).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GroupMeasures {
+    /// The group's name and axles, as in the vehicle file.
+    pub name: String,
+    pub axles: Vec<String>,
+    /// The group's static measure (fraction): its peak imbalance over the
+    /// bump, or `max |LSC − 1|` of its axles on the kerb.
+    pub static_measure: f64,
+    /// `(F̂_first − F̂_last) / mean` of the group over the bump (fraction;
+    /// NaN without a finished bump run).
+    pub signed_imbalance: f64,
+    /// The group's spectral DLSC at each speed, %.
+    pub dlsc_percent: Vec<f64>,
+    /// Mean or worst of `dlsc_percent`, %.
+    pub dynamic_percent: f64,
+}
+
+/// The axle groups a sizing measures: every group with a unit at either end
+/// of a conductor (a group no conductor reaches shares load the same way
+/// whatever the diameter), as indices into `vehicle.groups`, in file order.
+pub fn sized_groups(vehicle: &Vehicle) -> Vec<usize> {
+    let axle_of = |unit: &str| {
+        vehicle
+            .units
+            .iter()
+            .find(|u| u.name == unit)
+            .map(|u| u.axle.as_str())
+    };
+    let ends: Vec<&str> = vehicle
+        .conductors
+        .iter()
+        .flat_map(|c| [axle_of(&c.from), axle_of(&c.to)])
+        .flatten()
+        .collect();
+    (0..vehicle.groups.len())
+        .filter(|&g| {
+            vehicle.groups[g]
+                .axles
+                .iter()
+                .any(|a| ends.contains(&a.as_str()))
+        })
+        .collect()
+}
+
+/// The sized groups' DLSC at one road as one value (%): the group's own
+/// with one group; with several their mean ([`DynamicMeasure::Mean`]) or
+/// the largest ([`DynamicMeasure::Worst`]), NaN if one is NaN.
+fn combine_groups(values: &[f64], how: DynamicMeasure) -> f64 {
+    if let [one] = values {
+        return *one;
+    }
+    if values.iter().any(|v| v.is_nan()) {
+        return f64::NAN;
+    }
+    combine_speeds(values, how)
+}
+
+/// The dynamic measure from one value per road (%): the mean, or the
+/// largest.
+fn combine_speeds(values: &[f64], how: DynamicMeasure) -> f64 {
+    match how {
+        DynamicMeasure::Mean => values.iter().sum::<f64>() / values.len() as f64,
+        DynamicMeasure::Worst => values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
     }
 }
 
@@ -618,20 +748,81 @@ fn refined_peak(v: &[f64]) -> f64 {
 /// A design vector and its measures.
 type Candidate = (Vec<f64>, Arc<SizingMeasures>);
 
-/// Evaluates designs, with a cache (the drivers revisit grid points, start
-/// points and optima) and a count of the real evaluations.
+/// The cache key of a design vector: the bits of its values.
+type Key = Vec<u64>;
+
+fn key_of(x: &[f64]) -> Key {
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
+/// Measures by design vector, shared by the drivers of one [`Sizing`] that
+/// evaluate designs the same way (same design variables, roads and
+/// measures): the weighted optimum, the front and the schedule all start
+/// from the same grid, which is then evaluated once.
+#[derive(Default)]
+struct Cache {
+    map: Mutex<HashMap<Key, Arc<SizingMeasures>>>,
+}
+
+/// Counts of one [`Sizing`] and its progress callback.
+struct Monitor<'a> {
+    /// Model evaluations run (bump run plus every road), all drivers.
+    evaluations: AtomicUsize,
+    /// SCP solves finished, all drivers.
+    solves: AtomicUsize,
+    callback: Option<&'a (dyn Fn(SizingProgress) + Sync)>,
+}
+
+impl Monitor<'_> {
+    fn new() -> Self {
+        Monitor {
+            evaluations: AtomicUsize::new(0),
+            solves: AtomicUsize::new(0),
+            callback: None,
+        }
+    }
+
+    fn progress(&self) -> SizingProgress {
+        SizingProgress {
+            evaluations: self.evaluations.load(Ordering::Relaxed),
+            solves: self.solves.load(Ordering::Relaxed),
+        }
+    }
+
+    fn tick(&self, counter: &AtomicUsize) {
+        counter.fetch_add(1, Ordering::Relaxed);
+        if let Some(f) = self.callback {
+            f(self.progress());
+        }
+    }
+}
+
+/// A sized group: its index in `vehicle.groups` and its axles' indices.
+struct SizedGroup {
+    index: usize,
+    axles: Vec<usize>,
+}
+
+/// Evaluates the designs of one driver, through the [`Cache`] it shares
+/// (the drivers revisit grid points, start points and optima), and counts
+/// the designs this driver needed, whether it or another driver ran them.
 struct Evaluator<'a> {
     base: &'a Vehicle,
     settings: &'a SizingSettings,
-    /// Axle indices of the first group.
-    group: Vec<usize>,
+    /// The groups measured ([`sized_groups`]).
+    groups: Vec<SizedGroup>,
     /// The dynamic measure's roads (one per speed; for the schedule one per
     /// class and speed).
     roads: Vec<RoadSpectrum>,
     /// The reference unit's base valve area (m²) and gas volume (m³).
     base_area: f64,
     base_volume: f64,
-    cache: Mutex<HashMap<Vec<u64>, Arc<SizingMeasures>>>,
+    cache: Arc<Cache>,
+    monitor: &'a Monitor<'a>,
+    /// The design vectors this driver asked for.
+    requested: Mutex<HashSet<Key>>,
+    /// Designs this driver needed: distinct design vectors, plus every
+    /// design of [`Evaluator::design`].
     evaluations: AtomicUsize,
 }
 
@@ -640,12 +831,20 @@ impl<'a> Evaluator<'a> {
         base: &'a Vehicle,
         settings: &'a SizingSettings,
         roads: Vec<RoadSpectrum>,
+        cache: Arc<Cache>,
+        monitor: &'a Monitor<'a>,
     ) -> Result<Self, SizingError> {
         settings.validate(base)?;
-        let group = base.groups[0]
-            .axles
-            .iter()
-            .map(|n| base.axle_index(n).expect("validated group"))
+        let groups = sized_groups(base)
+            .into_iter()
+            .map(|g| SizedGroup {
+                index: g,
+                axles: base.groups[g]
+                    .axles
+                    .iter()
+                    .map(|n| base.axle_index(n).expect("validated group"))
+                    .collect(),
+            })
             .collect();
         let ref_unit = base
             .unit_index(&base.conductors[0].from)
@@ -653,11 +852,13 @@ impl<'a> Evaluator<'a> {
         Ok(Evaluator {
             base,
             settings,
-            group,
+            groups,
             roads,
             base_area: base.units[ref_unit].valve.area_m2,
             base_volume: base.units[ref_unit].gas_volume_m3,
-            cache: Mutex::new(HashMap::new()),
+            cache,
+            monitor,
+            requested: Mutex::new(HashSet::new()),
             evaluations: AtomicUsize::new(0),
         })
     }
@@ -670,14 +871,20 @@ impl<'a> Evaluator<'a> {
     /// constraints every successful evaluation yields.
     fn shape(&self) -> (usize, usize, usize) {
         let s = self.settings;
-        let n = self.group.len();
-        let ns = match s.static_measure {
-            StaticMeasure::BumpPeakImbalance => n * (n - 1),
-            StaticMeasure::KerbLsc { .. } => 2 * n,
-        };
+        let ns = self
+            .groups
+            .iter()
+            .map(|g| {
+                let n = g.axles.len();
+                match s.static_measure {
+                    StaticMeasure::BumpPeakImbalance => n * (n - 1),
+                    StaticMeasure::KerbLsc { .. } => 2 * n,
+                }
+            })
+            .sum();
         let nd = match s.dynamic_measure {
             DynamicMeasure::Mean => 1,
-            DynamicMeasure::Worst => self.roads.len(),
+            DynamicMeasure::Worst => self.roads.len() * self.groups.len(),
         };
         let nc = usize::from(s.max_reynolds.is_some()) * self.base.conductors.len()
             + usize::from(s.max_tyre_force_n.is_some()) * self.base.axles.len()
@@ -729,10 +936,20 @@ impl<'a> Evaluator<'a> {
         Ok(v)
     }
 
-    /// Measures of design vector `x` (cached).
+    /// Measures of design vector `x` (cached). Two threads that miss the
+    /// same design at once both evaluate it (the first result is kept; both
+    /// are the same), which is rare and never blocks a thread.
     fn at(&self, x: &[f64]) -> Arc<SizingMeasures> {
-        let key: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
-        if let Some(m) = self.cache.lock().expect("cache").get(&key) {
+        let key = key_of(x);
+        if self
+            .requested
+            .lock()
+            .expect("requested")
+            .insert(key.clone())
+        {
+            self.evaluations.fetch_add(1, Ordering::Relaxed);
+        }
+        if let Some(m) = self.cache.map.lock().expect("cache").get(&key) {
             return m.clone();
         }
         let (a, vol) = self.area_volume(x);
@@ -746,13 +963,13 @@ impl<'a> Evaluator<'a> {
             Ok(v) => self.measure(&v, label, Some(x[0]), a, vol),
             Err(e) => self.failed(label, Some(x[0]), a, vol, e.to_string()),
         };
-        let m = Arc::new(m);
-        self.cache.lock().expect("cache").insert(key, m.clone());
-        m
+        let mut cache = self.cache.map.lock().expect("cache");
+        cache.entry(key).or_insert_with(|| Arc::new(m)).clone()
     }
 
     /// Measures of one of the paper's designs (other variables at base).
     fn design(&self, design: &Design) -> SizingMeasures {
+        self.evaluations.fetch_add(1, Ordering::Relaxed);
         let label = design.label();
         let d = match design {
             Design::ConductorDiameter(d) => Some(*d),
@@ -783,11 +1000,13 @@ impl<'a> Evaluator<'a> {
             speeds_kmh: self.roads.iter().map(|r| r.speed.mps() * 3.6).collect(),
             dlsc_percent: vec![f64::NAN; self.roads.len()],
             dynamic_percent: f64::NAN,
+            groups: Vec::new(),
             stochastic_converged: false,
             constraints: Vec::new(),
             max_violation: f64::NAN,
             failure: Some(why),
             static_components: vec![f64::NAN],
+            dynamic_pieces: vec![f64::NAN],
         }
     }
 
@@ -799,7 +1018,19 @@ impl<'a> Evaluator<'a> {
         a: f64,
         vol: f64,
     ) -> SizingMeasures {
-        self.evaluations.fetch_add(1, Ordering::Relaxed);
+        let m = self.measure_model(vehicle, label, d, a, vol);
+        self.monitor.tick(&self.monitor.evaluations);
+        m
+    }
+
+    fn measure_model(
+        &self,
+        vehicle: &Vehicle,
+        label: String,
+        d: Option<f64>,
+        a: f64,
+        vol: f64,
+    ) -> SizingMeasures {
         let model = match Model::new(vehicle) {
             Ok(m) => m,
             Err(e) => return self.failed(label, d, a, vol, e.to_string()),
@@ -810,7 +1041,7 @@ impl<'a> Evaluator<'a> {
             || {
                 self.roads
                     .par_iter()
-                    .map(|r| tandem_dlsc(&model, r, s))
+                    .map(|r| group_dlsc(&model, r, s, &self.groups))
                     .collect::<Vec<_>>()
             },
         );
@@ -822,30 +1053,45 @@ impl<'a> Evaluator<'a> {
                 None
             }
         };
+        let ng = self.groups.len();
+        // Per road the groups' DLSC, combined; and every value by group.
         let mut dlsc = Vec::with_capacity(dyns.len());
+        let mut pieces = Vec::with_capacity(dyns.len() * ng);
+        let mut by_group = vec![Vec::with_capacity(dyns.len()); ng];
         let mut converged = true;
         for r in dyns {
-            match r {
+            let v = match r {
                 Ok((v, c)) => {
-                    dlsc.push(v);
                     converged &= c;
+                    dlsc.push(combine_groups(&v, s.dynamic_measure));
+                    v
                 }
                 Err(e) => {
                     failure.get_or_insert(format!("spectral DLSC: {e}"));
                     dlsc.push(f64::NAN);
+                    vec![f64::NAN; ng]
                 }
+            };
+            pieces.extend_from_slice(&v);
+            for (g, x) in by_group.iter_mut().zip(v) {
+                g.push(x);
             }
         }
-        let dynamic = match s.dynamic_measure {
-            DynamicMeasure::Mean => dlsc.iter().sum::<f64>() / dlsc.len() as f64,
-            DynamicMeasure::Worst => dlsc.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-        };
+        let dynamic = combine_speeds(&dlsc, s.dynamic_measure);
 
         let mut kerb_lsc = None;
+        // The static components, group by group (ranges into the list).
+        let mut ranges = Vec::with_capacity(ng);
         let static_components = match (&s.static_measure, &bump) {
             (StaticMeasure::BumpPeakImbalance, Some(b)) if b.finished => {
-                let f: Vec<f64> = self.group.iter().map(|&i| b.peak_tyre_force_n[i]).collect();
-                pair_differences(&f)
+                let mut c = Vec::new();
+                for g in &self.groups {
+                    let f: Vec<f64> = g.axles.iter().map(|&i| b.peak_tyre_force_n[i]).collect();
+                    let start = c.len();
+                    c.extend(pair_differences(&f));
+                    ranges.push(start..c.len());
+                }
+                c
             }
             (StaticMeasure::BumpPeakImbalance, Some(b)) => {
                 failure.get_or_insert(format!("bump run stopped early: {}", b.status));
@@ -856,9 +1102,15 @@ impl<'a> Evaluator<'a> {
                 let ai = vehicle.axle_index(axle).expect("validated kerb axle");
                 match solve_statics(&model, &StaticCase::kerb(&model, ai, *height_m)) {
                     Ok(sol) => {
-                        let lsc = sol.lsc(&self.group);
-                        let c = lsc.iter().flat_map(|l| [l - 1.0, 1.0 - l]).collect();
-                        kerb_lsc = Some(lsc);
+                        let (mut c, mut all) = (Vec::new(), Vec::new());
+                        for g in &self.groups {
+                            let lsc = sol.lsc(&g.axles);
+                            let start = c.len();
+                            c.extend(lsc.iter().flat_map(|l| [l - 1.0, 1.0 - l]));
+                            ranges.push(start..c.len());
+                            all.extend(lsc);
+                        }
+                        kerb_lsc = Some(all);
                         c
                     }
                     Err(e) => {
@@ -868,10 +1120,36 @@ impl<'a> Evaluator<'a> {
                 }
             }
         };
-        let static_measure = static_components
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
+        let largest = |c: &[f64]| c.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let static_measure = largest(&static_components);
+        let groups = if ng > 1 {
+            let signed = |g: usize| {
+                bump.as_ref()
+                    .filter(|b| b.finished)
+                    .and_then(|b| b.group_signed_imbalance.get(g).copied())
+                    .unwrap_or(f64::NAN)
+            };
+            self.groups
+                .iter()
+                .zip(&by_group)
+                .enumerate()
+                .map(|(k, (g, v))| {
+                    let group = &self.base.groups[g.index];
+                    GroupMeasures {
+                        name: group.name.clone(),
+                        axles: group.axles.clone(),
+                        static_measure: ranges
+                            .get(k)
+                            .map_or(f64::NAN, |r| largest(&static_components[r.clone()])),
+                        signed_imbalance: signed(k),
+                        dlsc_percent: v.clone(),
+                        dynamic_percent: combine_speeds(v, s.dynamic_measure),
+                    }
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         let constraints = bump
             .as_ref()
             .map(|b| self.constraints(b))
@@ -892,11 +1170,13 @@ impl<'a> Evaluator<'a> {
             speeds_kmh: self.roads.iter().map(|r| r.speed.mps() * 3.6).collect(),
             dlsc_percent: dlsc,
             dynamic_percent: dynamic,
+            groups,
             stochastic_converged: converged,
             constraints,
             max_violation,
             failure,
             static_components,
+            dynamic_pieces: pieces,
         }
     }
 
@@ -912,19 +1192,23 @@ impl<'a> Evaluator<'a> {
             -refined_peak(&neg)
         };
         let peak_tyre_force_n: Vec<f64> = h.tyre_force.iter().map(peak).collect();
-        let (first, last) = (self.group[0], self.group[self.group.len() - 1]);
-        let mean = self
-            .group
+        let group_signed_imbalance: Vec<f64> = self
+            .groups
             .iter()
-            .map(|&i| peak_tyre_force_n[i])
-            .sum::<f64>()
-            / self.group.len() as f64;
+            .map(|g| {
+                let (first, last) = (g.axles[0], g.axles[g.axles.len() - 1]);
+                let mean = g.axles.iter().map(|&i| peak_tyre_force_n[i]).sum::<f64>()
+                    / g.axles.len() as f64;
+                (peak_tyre_force_n[first] - peak_tyre_force_n[last]) / mean
+            })
+            .collect();
         Ok(BumpMeasures {
             finished: run.status.is_finished(),
             status: format!("{:?}", run.status),
             stopped_at_s: run.status.stopped_at(),
             stop_reason: run.status.to_string(),
-            signed_imbalance: (peak_tyre_force_n[first] - peak_tyre_force_n[last]) / mean,
+            signed_imbalance: group_signed_imbalance[0],
+            group_signed_imbalance,
             peak_tyre_force_n,
             max_reynolds: h.reynolds.iter().map(peak).collect(),
             stroke_range_m: h.stroke.iter().map(|s| [trough(s), peak(s)]).collect(),
@@ -987,13 +1271,14 @@ fn pair_differences(f: &[f64]) -> Vec<f64> {
     out
 }
 
-/// Spectral DLSC of the model's first group at one road, %, under the
-/// stochastic linearisation there; and whether its fixed point converged.
-fn tandem_dlsc(
+/// Spectral DLSC of each sized group at one road, %, under the stochastic
+/// linearisation there; and whether its fixed point converged.
+fn group_dlsc(
     model: &Model,
     road: &RoadSpectrum,
     s: &SizingSettings,
-) -> Result<(f64, bool), StudyError> {
+    groups: &[SizedGroup],
+) -> Result<(Vec<f64>, bool), StudyError> {
     let sp = spectral_load_sharing(
         model,
         road,
@@ -1001,7 +1286,13 @@ fn tandem_dlsc(
         &s.quad,
     )?;
     let converged = sp.stochastic.as_ref().is_some_and(|f| f.converged) && sp.quadrature_converged;
-    Ok((sp.groups[0].dlsc_percent, converged))
+    Ok((
+        groups
+            .iter()
+            .map(|g| sp.groups[g.index].dlsc_percent)
+            .collect(),
+        converged,
+    ))
 }
 
 /// Regula-falsi (Illinois) steps spent locating each sign change found on
@@ -1036,21 +1327,23 @@ fn start_grid(ev: &Evaluator<'_>) -> Vec<Candidate> {
             })
         })
         .collect();
-    // Signed functions whose zeros matter: the imbalance, then each constraint.
+    // Signed functions whose zeros matter: each group's imbalance, then
+    // each constraint.
+    let ng = ev.groups.len();
+    let bump_measure = ev.settings.static_measure == StaticMeasure::BumpPeakImbalance;
     let signed = |m: &SizingMeasures, k: usize| -> f64 {
-        match (k, &m.bump) {
-            (0, Some(b)) if ev.settings.static_measure == StaticMeasure::BumpPeakImbalance => {
-                b.signed_imbalance
-            }
-            (0, _) => f64::NAN,
-            (k, _) => m.constraints.get(k - 1).map_or(f64::NAN, |c| c.value),
+        match &m.bump {
+            Some(b) if k < ng && bump_measure => b.group_signed_imbalance[k],
+            _ if k < ng => f64::NAN,
+            _ => m.constraints.get(k - ng).map_or(f64::NAN, |c| c.value),
         }
     };
-    let n_fn = 1 + grid
-        .iter()
-        .map(|g| g.1.constraints.len())
-        .max()
-        .unwrap_or(0);
+    let n_fn = ng
+        + grid
+            .iter()
+            .map(|g| g.1.constraints.len())
+            .max()
+            .unwrap_or(0);
     let brackets: Vec<(usize, usize)> = (0..n - 1)
         .flat_map(|i| (0..n_fn).map(move |k| (i, k)))
         .filter(|&(i, k)| signed(&grid[i].1, k) * signed(&grid[i + 1].1, k) < 0.0)
@@ -1262,6 +1555,7 @@ fn run_scalarised(
         .into_par_iter()
         .map(|(start, _)| {
             let sol = solve(&problem, &start, &s.scp)?;
+            ev.monitor.tick(&ev.monitor.solves);
             let m = ev.at(&sol.x);
             Ok(Run {
                 objective: scal.objective(&m, how),
@@ -1317,45 +1611,16 @@ pub struct WeightedOptimum {
     pub evaluations: usize,
 }
 
-/// Minimises `w s(x)/s_ref + (1 − w) D(x)/D_ref` over the box, subject to
-/// the bump constraints, by SCP from the best point of the start grid (see
-/// the module docs; normalisation per [`SizingSettings::normalisation`]).
+/// The weighted optimum (see [`Sizing::optimise_weighted`]).
 ///
 /// # Errors
-/// Invalid settings or weight (named), a degenerate normalisation, or an
-/// optimum whose evaluation is incomplete (see [`SizingError`]).
+/// Invalid settings, or see [`Sizing::optimise_weighted`].
 pub fn optimise_weighted(
     base: &Vehicle,
     settings: &SizingSettings,
     weight: f64,
 ) -> Result<WeightedOptimum, SizingError> {
-    if !(weight.is_finite() && (0.0..=1.0).contains(&weight)) {
-        return Err(setting("weight", weight, "a weight in [0, 1]"));
-    }
-    let ev = Evaluator::new(base, settings, settings.roads(settings.road_class)?)?;
-    let grid = start_grid(&ev);
-    let norm = normalisation(&ev, &grid)?;
-    let scal = Scalarised {
-        static_weight: weight,
-        dynamic_weight: 1.0 - weight,
-        norm,
-        static_cap: None,
-    };
-    let run = run_scalarised(&ev, &scal, &grid, settings.starts)?;
-    reported(&run.measures)?;
-    Ok(WeightedOptimum {
-        weight,
-        normalisation: norm,
-        start: run.start,
-        x: run.x,
-        objective: run.objective,
-        measures: (*run.measures).clone(),
-        status: run.status,
-        iterations: run.iterations,
-        history: run.history,
-        grid: grid.iter().map(|(_, m)| (**m).clone()).collect(),
-        evaluations: ev.evaluations(),
-    })
+    Sizing::new(base, settings)?.optimise_weighted(weight)
 }
 
 /// Measures of design vector `x` (layout `[d, (A_v), (V30)]`, SI) under
@@ -1368,21 +1633,431 @@ pub fn sizing_measures(
     settings: &SizingSettings,
     x: &[f64],
 ) -> Result<SizingMeasures, SizingError> {
-    let ev = Evaluator::new(base, settings, settings.roads(settings.road_class)?)?;
-    let bounds = settings.bounds()?;
-    if x.len() != bounds.dim() {
-        return Err(setting(
-            "x (number of values)",
-            x.len() as f64,
-            "one value per design variable",
-        ));
+    Sizing::new(base, settings)?.measures(x)
+}
+
+/// The front of static against dynamic measure (see [`Sizing::pareto`]).
+///
+/// # Errors
+/// Invalid settings, or see [`Sizing::pareto`].
+pub fn pareto(
+    base: &Vehicle,
+    settings: &SizingSettings,
+    n_points: usize,
+) -> Result<SizingFront, SizingError> {
+    Sizing::new(base, settings)?.pareto(n_points)
+}
+
+/// The semi-active schedule (see [`Sizing::semi_active_schedule`]).
+///
+/// # Errors
+/// Invalid settings, or see [`Sizing::semi_active_schedule`].
+pub fn semi_active_schedule(
+    base: &Vehicle,
+    settings: &SizingSettings,
+) -> Result<Schedule, SizingError> {
+    Sizing::new(base, settings)?.semi_active_schedule()
+}
+
+/// How far a [`Sizing`] has got, for a progress display (counts so far,
+/// over every driver of the sizing).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SizingProgress {
+    /// Designs evaluated (bump run plus every road), each once.
+    pub evaluations: usize,
+    /// SCP solves finished.
+    pub solves: usize,
+}
+
+/// The weighted optimum, the front and the schedule of one vehicle under
+/// one set of settings ([`Sizing::study`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SizingStudy {
+    pub weighted: WeightedOptimum,
+    pub front: SizingFront,
+    pub schedule: Schedule,
+}
+
+/// The sizing of one vehicle under one set of settings. Its drivers
+/// ([`Sizing::optimise_weighted`], [`Sizing::pareto`],
+/// [`Sizing::semi_active_schedule`], [`Sizing::measures`]) share one cache
+/// of evaluated designs whenever they evaluate designs the same way (the
+/// schedule does when the settings have `d` as the only variable, the mean
+/// dynamic measure and no other road classes): the start grid they all
+/// begin from is then evaluated once. Each result is the same, bit for bit,
+/// as from the free functions, which build a `Sizing` of their own; the
+/// `evaluations` each reports counts the designs that driver needed,
+/// wherever they were computed ([`Sizing::progress`] counts the runs).
+///
+/// The library does no IO: [`Sizing::with_progress`] takes a callback
+/// (called from worker threads) for the caller to draw progress with.
+pub struct Sizing<'a> {
+    base: &'a Vehicle,
+    settings: &'a SizingSettings,
+    cache: Arc<Cache>,
+    monitor: Monitor<'a>,
+}
+
+impl<'a> Sizing<'a> {
+    /// # Errors
+    /// Invalid settings for `base` (see [`SizingSettings::validate`]).
+    pub fn new(base: &'a Vehicle, settings: &'a SizingSettings) -> Result<Self, SizingError> {
+        settings.validate(base)?;
+        Ok(Sizing {
+            base,
+            settings,
+            cache: Arc::new(Cache::default()),
+            monitor: Monitor::new(),
+        })
     }
-    for (j, &v) in x.iter().enumerate() {
-        if !(v >= bounds.lo()[j] && v <= bounds.hi()[j]) {
-            return Err(setting("x", v, "a design inside the bounds"));
+
+    /// Calls `progress` after every design evaluated and every SCP solve
+    /// finished, from whichever thread did it.
+    pub fn with_progress(mut self, progress: &'a (dyn Fn(SizingProgress) + Sync)) -> Self {
+        self.monitor.callback = Some(progress);
+        self
+    }
+
+    /// Designs evaluated and solves finished so far.
+    pub fn progress(&self) -> SizingProgress {
+        self.monitor.progress()
+    }
+
+    /// The evaluator of the settings' own roads, on the shared cache.
+    fn evaluator(&self) -> Result<Evaluator<'_>, SizingError> {
+        let roads = self.settings.roads(self.settings.road_class)?;
+        Evaluator::new(
+            self.base,
+            self.settings,
+            roads,
+            self.cache.clone(),
+            &self.monitor,
+        )
+    }
+
+    /// The weighted optimum (`weight` on the static measure), the
+    /// `n_points` front and the schedule, the three drivers in parallel
+    /// after the start grid they share has been evaluated.
+    ///
+    /// # Errors
+    /// Those of the three drivers.
+    pub fn study(&self, weight: f64, n_points: usize) -> Result<SizingStudy, SizingError> {
+        start_grid(&self.evaluator()?);
+        let (weighted, (front, schedule)) = rayon::join(
+            || self.optimise_weighted(weight),
+            || rayon::join(|| self.pareto(n_points), || self.semi_active_schedule()),
+        );
+        Ok(SizingStudy {
+            weighted: weighted?,
+            front: front?,
+            schedule: schedule?,
+        })
+    }
+
+    /// Measures of design vector `x` (layout `[d, (A_v), (V30)]`, SI): the
+    /// same evaluation the optimisers use.
+    ///
+    /// # Errors
+    /// `x` of the wrong length or outside the box.
+    pub fn measures(&self, x: &[f64]) -> Result<SizingMeasures, SizingError> {
+        let ev = self.evaluator()?;
+        let bounds = self.settings.bounds()?;
+        if x.len() != bounds.dim() {
+            return Err(setting(
+                "x (number of values)",
+                x.len() as f64,
+                "one value per design variable",
+            ));
         }
+        for (j, &v) in x.iter().enumerate() {
+            if !(v >= bounds.lo()[j] && v <= bounds.hi()[j]) {
+                return Err(setting("x", v, "a design inside the bounds"));
+            }
+        }
+        Ok((*ev.at(x)).clone())
     }
-    Ok((*ev.at(x)).clone())
+
+    /// Minimises `w s(x)/s_ref + (1 − w) D(x)/D_ref` over the box, subject
+    /// to the bump constraints, by SCP from the best points of the start
+    /// grid (see the module docs; normalisation per
+    /// [`SizingSettings::normalisation`]).
+    ///
+    /// # Errors
+    /// An invalid weight (named), a degenerate normalisation, or an optimum
+    /// whose evaluation is incomplete (see [`SizingError`]).
+    pub fn optimise_weighted(&self, weight: f64) -> Result<WeightedOptimum, SizingError> {
+        if !(weight.is_finite() && (0.0..=1.0).contains(&weight)) {
+            return Err(setting("weight", weight, "a weight in [0, 1]"));
+        }
+        let settings = self.settings;
+        let ev = self.evaluator()?;
+        let grid = start_grid(&ev);
+        let norm = normalisation(&ev, &grid)?;
+        let scal = Scalarised {
+            static_weight: weight,
+            dynamic_weight: 1.0 - weight,
+            norm,
+            static_cap: None,
+        };
+        let run = run_scalarised(&ev, &scal, &grid, settings.starts)?;
+        reported(&run.measures)?;
+        Ok(WeightedOptimum {
+            weight,
+            normalisation: norm,
+            start: run.start,
+            x: run.x,
+            objective: run.objective,
+            measures: (*run.measures).clone(),
+            status: run.status,
+            iterations: run.iterations,
+            history: run.history,
+            grid: grid.iter().map(|(_, m)| (**m).clone()).collect(),
+            evaluations: ev.evaluations(),
+        })
+    }
+
+    /// The front of static against dynamic measure by ε-constraints, with the
+    /// knee, and the paper's designs on the same axes:
+    ///
+    /// 1. the start grid (module docs) and the normalisation;
+    /// 2. anchors: minimise `s/s_ref + δ D/D_ref` and `D/D_ref + δ s/s_ref`
+    ///    ([`SIZING_ANCHOR_WEIGHT`]), each from its best grid points;
+    /// 3. for `ε_j = s_A + j/(n − 1)·(s_B − s_A)`, `j = 1…n−2`: minimise `D`
+    ///    subject to every signed static component `≤ ε_j` and the bump
+    ///    constraints, from the grid point or anchor with the least `D` among
+    ///    those with `s ≤ ε_j` (in parallel);
+    /// 4. infeasible, dominated and duplicate points are dropped and listed.
+    ///
+    /// hps-optim's `pareto_front` is not used because it starts every point
+    /// from the line between the anchors, which cannot reach the other interval
+    /// of the Reynolds-feasible set (module docs).
+    ///
+    /// # Errors
+    /// `n_points < 2`, a degenerate normalisation, or one of
+    /// the paper's designs whose evaluation is incomplete (see [`SizingError`]).
+    pub fn pareto(&self, n_points: usize) -> Result<SizingFront, SizingError> {
+        if n_points < 2 {
+            return Err(setting(
+                "n_points",
+                n_points as f64,
+                "at least 2 points (the two anchors)",
+            ));
+        }
+        let settings = self.settings;
+        let ev = self.evaluator()?;
+        let grid = start_grid(&ev);
+        let norm = normalisation(&ev, &grid)?;
+        let tol = settings.scp.feasibility_tol;
+        let anchor = |ws: f64, wd: f64| Scalarised {
+            static_weight: ws,
+            dynamic_weight: wd,
+            norm,
+            static_cap: None,
+        };
+        let (sa, sb) = (
+            anchor(1.0, SIZING_ANCHOR_WEIGHT),
+            anchor(SIZING_ANCHOR_WEIGHT, 1.0),
+        );
+        let (a, b) = rayon::join(
+            || run_scalarised(&ev, &sa, &grid, settings.starts),
+            || run_scalarised(&ev, &sb, &grid, settings.starts),
+        );
+        let (a, b) = (a?, b?);
+        let to_point = |index: usize, epsilon: f64, r: &Run| FrontPoint {
+            index,
+            epsilon,
+            x: r.x.clone(),
+            measures: (*r.measures).clone(),
+            status: r.status,
+            iterations: r.iterations,
+        };
+        let (s_a, s_b) = (a.measures.static_measure, b.measures.static_measure);
+        let mut all = vec![to_point(0, s_a, &a)];
+        let conflict = s_b - s_a > 1e-9 * s_a.abs().max(norm[0])
+            && a.measures.dynamic_percent - b.measures.dynamic_percent
+                > 1e-9 * b.measures.dynamic_percent.abs().max(norm[1]);
+        if conflict && n_points > 2 {
+            let mut candidates = grid.clone();
+            candidates.push((a.x.clone(), a.measures.clone()));
+            candidates.push((b.x.clone(), b.measures.clone()));
+            let interior = (1..n_points - 1)
+                .into_par_iter()
+                .map(|j| {
+                    let eps = s_a + (s_b - s_a) * j as f64 / (n_points - 1) as f64;
+                    let scal = Scalarised {
+                        static_weight: 0.0,
+                        dynamic_weight: 1.0,
+                        norm,
+                        static_cap: Some((eps, norm[0])),
+                    };
+                    Ok(to_point(
+                        j,
+                        eps,
+                        &run_scalarised(&ev, &scal, &candidates, 1)?,
+                    ))
+                })
+                .collect::<Result<Vec<_>, SizingError>>()?;
+            all.extend(interior);
+        }
+        all.push(to_point(n_points - 1, s_b, &b));
+
+        let (points, dropped) = filter_front(all, tol);
+        let pairs: Vec<(f64, f64)> = points
+            .iter()
+            .map(|p| (p.measures.static_measure, p.measures.dynamic_percent))
+            .collect();
+        let paper_designs: Vec<SizingMeasures> =
+            Design::paper().par_iter().map(|d| ev.design(d)).collect();
+        for m in &paper_designs {
+            reported(m)?;
+        }
+        Ok(SizingFront {
+            knee: knee(&pairs),
+            points,
+            dropped,
+            normalisation: norm,
+            paper_designs,
+            grid: grid.iter().map(|(_, m)| (**m).clone()).collect(),
+            evaluations: ev.evaluations(),
+        })
+    }
+
+    /// The paper's closing suggestion, a conductor valve whose opening follows
+    /// the driving condition: for every road class (`schedule.classes`) and
+    /// speed, the diameter in `[lo, hi]` minimising the DLSC there (of the measured groups, their mean)
+    /// (coarse grid, then SCP from the best grid point; the best fixed diameter
+    /// is a candidate too, so the schedule is never worse than it), the valve
+    /// fully open (`d = hi`) on the bump so that the static measure is the
+    /// equalised one; compared with the best fixed diameter, minimising the mean
+    /// DLSC over the same roads subject to `static ≤ schedule.static_limit` and
+    /// the bump constraints. Only `d` is scheduled: valve area and gas volume
+    /// keep the base values.
+    ///
+    /// # Errors
+    /// A reported design (best fixed, bump, a row) whose
+    /// evaluation is incomplete (see [`SizingError`]).
+    pub fn semi_active_schedule(&self) -> Result<Schedule, SizingError> {
+        let settings = self.settings;
+        let classes = if settings.schedule.classes.is_empty() {
+            vec![settings.road_class]
+        } else {
+            settings.schedule.classes.clone()
+        };
+        // One-variable problems over d, every row in the mean.
+        let s1 = SizingSettings {
+            variables: SizingBounds {
+                diameter_m: settings.variables.diameter_m,
+                valve_area_m2: None,
+                gas_volume_m3: None,
+            },
+            dynamic_measure: DynamicMeasure::Mean,
+            ..settings.clone()
+        };
+        let mut roads = Vec::new();
+        for &c in &classes {
+            roads.extend(s1.roads(c)?);
+        }
+        // The same evaluations as the other drivers' when s1 evaluates designs
+        // as the settings do; otherwise a cache of its own.
+        let same = s1.variables == settings.variables
+            && s1.dynamic_measure == settings.dynamic_measure
+            && roads == settings.roads(settings.road_class)?;
+        let cache = if same {
+            self.cache.clone()
+        } else {
+            Arc::new(Cache::default())
+        };
+        let ev = Evaluator::new(self.base, &s1, roads.clone(), cache, &self.monitor)?;
+        let grid = start_grid(&ev);
+        let tol = s1.scp.feasibility_tol;
+        let limit = s1.schedule.static_limit;
+
+        // Best fixed diameter.
+        let scal = Scalarised {
+            static_weight: 0.0,
+            dynamic_weight: 1.0,
+            norm: [1.0, 1.0],
+            static_cap: Some((limit, limit)),
+        };
+        let fixed = run_scalarised(&ev, &scal, &grid, settings.starts)?;
+        let fixed_feasible = fixed.measures.feasible(tol) && scal.violation(&fixed.measures) <= tol;
+        let d_fixed = fixed.x[0];
+
+        let hi = s1.variables.diameter_m[1];
+        let road_evals = AtomicUsize::new(0);
+        let rows = roads
+            .par_iter()
+            .enumerate()
+            .map(|(k, road)| {
+                let dlsc = |d: f64| -> f64 {
+                    road_evals.fetch_add(1, Ordering::Relaxed);
+                    let v = match ev.vehicle(&[d]).and_then(|v| Ok(Model::new(&v)?)) {
+                        Ok(m) => m,
+                        Err(_) => return f64::NAN,
+                    };
+                    group_dlsc(&v, road, &s1, &ev.groups)
+                        .map_or(f64::NAN, |r| combine_groups(&r.0, s1.dynamic_measure))
+                };
+                // The coarse grid is the start grid, already evaluated.
+                let (g_best, g_val) = grid
+                    .iter()
+                    .map(|(x, m)| (x[0], m.dlsc_percent[k]))
+                    .filter(|(_, v)| v.is_finite())
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .unwrap_or((hi, f64::NAN));
+                let problem = Problem::minimize(s1.bounds()?, |x| dlsc(x[0]));
+                let sol = solve(&problem, &[g_best], &s1.scp)?;
+                ev.monitor.tick(&ev.monitor.solves);
+                let fixed_val = fixed.measures.dlsc_percent[k];
+                let mut best = (d_fixed, fixed_val);
+                for cand in [(g_best, g_val), (sol.x[0], sol.objective)] {
+                    if cand.1.is_finite() && (best.1.is_nan() || cand.1 < best.1) {
+                        best = cand;
+                    }
+                }
+                Ok(ScheduleRow {
+                    class: road.class.letter().to_string(),
+                    speed_kmh: road.speed.mps() * 3.6,
+                    diameter_m: best.0,
+                    dlsc_percent: best.1,
+                    best_fixed_dlsc_percent: fixed_val,
+                    gain_percent_points: fixed_val - best.1,
+                    relative_gain: (fixed_val - best.1) / fixed_val,
+                    grid_diameter_m: g_best,
+                    status: sol.status,
+                })
+            })
+            .collect::<Result<Vec<_>, SizingError>>()?;
+        let bump = grid[s1.grid_points - 1].1.clone();
+        reported(&fixed.measures)?;
+        reported(&bump)?;
+        if let Some(r) = rows.iter().find(|r| !r.dlsc_percent.is_finite()) {
+            return Err(SizingError::Evaluation {
+                design: format!("schedule at class {} and {} km/h", r.class, r.speed_kmh),
+                why: "no diameter gave a finite DLSC".into(),
+            });
+        }
+        let bump_met = bump.feasible(tol) && bump.static_measure <= limit;
+        let n = rows.len() as f64;
+        Ok(Schedule {
+            mean_dlsc_percent: rows.iter().map(|r| r.dlsc_percent).sum::<f64>() / n,
+            best_fixed_mean_dlsc_percent: rows
+                .iter()
+                .map(|r| r.best_fixed_dlsc_percent)
+                .sum::<f64>()
+                / n,
+            rows,
+            bump_diameter_m: hi,
+            bump_measures: (*bump).clone(),
+            bump_constraints_met: bump_met,
+            best_fixed_diameter_m: d_fixed,
+            best_fixed_measures: (*fixed.measures).clone(),
+            best_fixed_status: fixed.status,
+            best_fixed_feasible: fixed_feasible,
+            evaluations: ev.evaluations(),
+            road_evaluations: road_evals.load(Ordering::Relaxed),
+        })
+    }
 }
 
 /// One point of a computed front.
@@ -1430,115 +2105,6 @@ pub struct SizingFront {
 /// Relative tolerance (of each measure's range on the front) below which two
 /// points count as equal when dominated points are removed.
 const FRONT_TOL: f64 = 1e-6;
-
-/// The front of static against dynamic measure by ε-constraints, with the
-/// knee, and the paper's designs on the same axes:
-///
-/// 1. the start grid (module docs) and the normalisation;
-/// 2. anchors: minimise `s/s_ref + δ D/D_ref` and `D/D_ref + δ s/s_ref`
-///    ([`SIZING_ANCHOR_WEIGHT`]), each from its best grid points;
-/// 3. for `ε_j = s_A + j/(n − 1)·(s_B − s_A)`, `j = 1…n−2`: minimise `D`
-///    subject to every signed static component `≤ ε_j` and the bump
-///    constraints, from the grid point or anchor with the least `D` among
-///    those with `s ≤ ε_j` (in parallel);
-/// 4. infeasible, dominated and duplicate points are dropped and listed.
-///
-/// hps-optim's `pareto_front` is not used because it starts every point
-/// from the line between the anchors, which cannot reach the other interval
-/// of the Reynolds-feasible set (module docs).
-///
-/// # Errors
-/// Invalid settings, `n_points < 2`, a degenerate normalisation, or one of
-/// the paper's designs whose evaluation is incomplete (see [`SizingError`]).
-pub fn pareto(
-    base: &Vehicle,
-    settings: &SizingSettings,
-    n_points: usize,
-) -> Result<SizingFront, SizingError> {
-    if n_points < 2 {
-        return Err(setting(
-            "n_points",
-            n_points as f64,
-            "at least 2 points (the two anchors)",
-        ));
-    }
-    let ev = Evaluator::new(base, settings, settings.roads(settings.road_class)?)?;
-    let grid = start_grid(&ev);
-    let norm = normalisation(&ev, &grid)?;
-    let tol = settings.scp.feasibility_tol;
-    let anchor = |ws: f64, wd: f64| Scalarised {
-        static_weight: ws,
-        dynamic_weight: wd,
-        norm,
-        static_cap: None,
-    };
-    let (sa, sb) = (
-        anchor(1.0, SIZING_ANCHOR_WEIGHT),
-        anchor(SIZING_ANCHOR_WEIGHT, 1.0),
-    );
-    let (a, b) = rayon::join(
-        || run_scalarised(&ev, &sa, &grid, settings.starts),
-        || run_scalarised(&ev, &sb, &grid, settings.starts),
-    );
-    let (a, b) = (a?, b?);
-    let to_point = |index: usize, epsilon: f64, r: &Run| FrontPoint {
-        index,
-        epsilon,
-        x: r.x.clone(),
-        measures: (*r.measures).clone(),
-        status: r.status,
-        iterations: r.iterations,
-    };
-    let (s_a, s_b) = (a.measures.static_measure, b.measures.static_measure);
-    let mut all = vec![to_point(0, s_a, &a)];
-    let conflict = s_b - s_a > 1e-9 * s_a.abs().max(norm[0])
-        && a.measures.dynamic_percent - b.measures.dynamic_percent
-            > 1e-9 * b.measures.dynamic_percent.abs().max(norm[1]);
-    if conflict && n_points > 2 {
-        let mut candidates = grid.clone();
-        candidates.push((a.x.clone(), a.measures.clone()));
-        candidates.push((b.x.clone(), b.measures.clone()));
-        let interior = (1..n_points - 1)
-            .into_par_iter()
-            .map(|j| {
-                let eps = s_a + (s_b - s_a) * j as f64 / (n_points - 1) as f64;
-                let scal = Scalarised {
-                    static_weight: 0.0,
-                    dynamic_weight: 1.0,
-                    norm,
-                    static_cap: Some((eps, norm[0])),
-                };
-                Ok(to_point(
-                    j,
-                    eps,
-                    &run_scalarised(&ev, &scal, &candidates, 1)?,
-                ))
-            })
-            .collect::<Result<Vec<_>, SizingError>>()?;
-        all.extend(interior);
-    }
-    all.push(to_point(n_points - 1, s_b, &b));
-
-    let (points, dropped) = filter_front(all, tol);
-    let pairs: Vec<(f64, f64)> = points
-        .iter()
-        .map(|p| (p.measures.static_measure, p.measures.dynamic_percent))
-        .collect();
-    let paper_designs: Vec<SizingMeasures> =
-        Design::paper().par_iter().map(|d| ev.design(d)).collect();
-    for m in &paper_designs {
-        reported(m)?;
-    }
-    Ok(SizingFront {
-        knee: knee(&pairs),
-        points,
-        dropped,
-        normalisation: norm,
-        paper_designs,
-        grid: grid.iter().map(|(_, m)| (**m).clone()).collect(),
-        evaluations: ev.evaluations(),
-    })
-}
 
 /// Splits points into the sorted non-dominated feasible front and the rest.
 fn filter_front(all: Vec<FrontPoint>, tol: f64) -> (Vec<FrontPoint>, Vec<(FrontPoint, FrontDrop)>) {
@@ -1589,9 +2155,9 @@ pub struct ScheduleRow {
     /// The scheduled conductor diameter (effective conductance
     /// `π d⁴/(128 μ L)`), m.
     pub diameter_m: f64,
-    /// Tandem DLSC with the scheduled diameter, %.
+    /// DLSC (the measured groups' mean) with the scheduled diameter, %.
     pub dlsc_percent: f64,
-    /// Tandem DLSC with the best fixed diameter, %.
+    /// The same with the best fixed diameter, %.
     pub best_fixed_dlsc_percent: f64,
     /// `best_fixed_dlsc_percent − dlsc_percent` (≥ 0 by construction), %
     /// points.
@@ -1629,128 +2195,4 @@ pub struct Schedule {
     pub evaluations: usize,
     /// Single-road DLSC evaluations of the per-road refinements.
     pub road_evaluations: usize,
-}
-
-/// The paper's closing suggestion, a conductor valve whose opening follows
-/// the driving condition: for every road class (`schedule.classes`) and
-/// speed, the diameter in `[lo, hi]` minimising the tandem DLSC there
-/// (coarse grid, then SCP from the best grid point; the best fixed diameter
-/// is a candidate too, so the schedule is never worse than it), the valve
-/// fully open (`d = hi`) on the bump so that the static measure is the
-/// equalised one; compared with the best fixed diameter, minimising the mean
-/// DLSC over the same roads subject to `static ≤ schedule.static_limit` and
-/// the bump constraints. Only `d` is scheduled: valve area and gas volume
-/// keep the base values.
-///
-/// # Errors
-/// Invalid settings, or a reported design (best fixed, bump, a row) whose
-/// evaluation is incomplete (see [`SizingError`]).
-pub fn semi_active_schedule(
-    base: &Vehicle,
-    settings: &SizingSettings,
-) -> Result<Schedule, SizingError> {
-    let classes = if settings.schedule.classes.is_empty() {
-        vec![settings.road_class]
-    } else {
-        settings.schedule.classes.clone()
-    };
-    // One-variable problems over d, every row in the mean.
-    let s1 = SizingSettings {
-        variables: SizingBounds {
-            diameter_m: settings.variables.diameter_m,
-            valve_area_m2: None,
-            gas_volume_m3: None,
-        },
-        dynamic_measure: DynamicMeasure::Mean,
-        ..settings.clone()
-    };
-    let mut roads = Vec::new();
-    for &c in &classes {
-        roads.extend(s1.roads(c)?);
-    }
-    let ev = Evaluator::new(base, &s1, roads.clone())?;
-    let grid = start_grid(&ev);
-    let tol = s1.scp.feasibility_tol;
-    let limit = s1.schedule.static_limit;
-
-    // Best fixed diameter.
-    let scal = Scalarised {
-        static_weight: 0.0,
-        dynamic_weight: 1.0,
-        norm: [1.0, 1.0],
-        static_cap: Some((limit, limit)),
-    };
-    let fixed = run_scalarised(&ev, &scal, &grid, settings.starts)?;
-    let fixed_feasible = fixed.measures.feasible(tol) && scal.violation(&fixed.measures) <= tol;
-    let d_fixed = fixed.x[0];
-
-    let hi = s1.variables.diameter_m[1];
-    let road_evals = AtomicUsize::new(0);
-    let rows = roads
-        .par_iter()
-        .enumerate()
-        .map(|(k, road)| {
-            let dlsc = |d: f64| -> f64 {
-                road_evals.fetch_add(1, Ordering::Relaxed);
-                let v = match ev.vehicle(&[d]).and_then(|v| Ok(Model::new(&v)?)) {
-                    Ok(m) => m,
-                    Err(_) => return f64::NAN,
-                };
-                tandem_dlsc(&v, road, &s1).map_or(f64::NAN, |r| r.0)
-            };
-            // The coarse grid is the start grid, already evaluated.
-            let (g_best, g_val) = grid
-                .iter()
-                .map(|(x, m)| (x[0], m.dlsc_percent[k]))
-                .filter(|(_, v)| v.is_finite())
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .unwrap_or((hi, f64::NAN));
-            let problem = Problem::minimize(s1.bounds()?, |x| dlsc(x[0]));
-            let sol = solve(&problem, &[g_best], &s1.scp)?;
-            let fixed_val = fixed.measures.dlsc_percent[k];
-            let mut best = (d_fixed, fixed_val);
-            for cand in [(g_best, g_val), (sol.x[0], sol.objective)] {
-                if cand.1.is_finite() && (best.1.is_nan() || cand.1 < best.1) {
-                    best = cand;
-                }
-            }
-            Ok(ScheduleRow {
-                class: road.class.letter().to_string(),
-                speed_kmh: road.speed.mps() * 3.6,
-                diameter_m: best.0,
-                dlsc_percent: best.1,
-                best_fixed_dlsc_percent: fixed_val,
-                gain_percent_points: fixed_val - best.1,
-                relative_gain: (fixed_val - best.1) / fixed_val,
-                grid_diameter_m: g_best,
-                status: sol.status,
-            })
-        })
-        .collect::<Result<Vec<_>, SizingError>>()?;
-    let bump = grid[s1.grid_points - 1].1.clone();
-    reported(&fixed.measures)?;
-    reported(&bump)?;
-    if let Some(r) = rows.iter().find(|r| !r.dlsc_percent.is_finite()) {
-        return Err(SizingError::Evaluation {
-            design: format!("schedule at class {} and {} km/h", r.class, r.speed_kmh),
-            why: "no diameter gave a finite tandem DLSC".into(),
-        });
-    }
-    let bump_met = bump.feasible(tol) && bump.static_measure <= limit;
-    let n = rows.len() as f64;
-    Ok(Schedule {
-        mean_dlsc_percent: rows.iter().map(|r| r.dlsc_percent).sum::<f64>() / n,
-        best_fixed_mean_dlsc_percent: rows.iter().map(|r| r.best_fixed_dlsc_percent).sum::<f64>()
-            / n,
-        rows,
-        bump_diameter_m: hi,
-        bump_measures: (*bump).clone(),
-        bump_constraints_met: bump_met,
-        best_fixed_diameter_m: d_fixed,
-        best_fixed_measures: (*fixed.measures).clone(),
-        best_fixed_status: fixed.status,
-        best_fixed_feasible: fixed_feasible,
-        evaluations: ev.evaluations(),
-        road_evaluations: road_evals.load(Ordering::Relaxed),
-    })
 }

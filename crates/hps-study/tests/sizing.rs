@@ -428,3 +428,184 @@ fn an_optimum_from_failed_bump_runs_is_an_error() {
     s.normalisation = Normalisation::AtDiameterBounds;
     assert!(optimise_weighted(&base(), &s, 0.5).is_err());
 }
+
+const SIX_AXLE: &str = include_str!("../../../fixtures/six-axle-two-groups.json");
+
+fn six_axle() -> Vehicle {
+    Vehicle::from_json_str(SIX_AXLE).unwrap()
+}
+
+fn road(s: &SizingSettings, kmh: f64) -> RoadSpectrum {
+    RoadSpectrum {
+        class: s.road_class,
+        band: s.band,
+        speed: Speed::from_kmh(kmh).unwrap(),
+    }
+}
+
+/// Each group's peak imbalance `(max F̂ − min F̂)/mean F̂` over a bump run of
+/// its own (the sizing's bump settings), from the plain sample maxima: no
+/// parabolic refinement, so it is an independent reference to about 1e-5.
+fn bump_imbalances(v: &Vehicle, d: f64, s: &SizingSettings, groups: &[&[usize]]) -> Vec<f64> {
+    let m = Model::new(&v.with_conductor_diameter(d).unwrap()).unwrap();
+    let b = &s.bump;
+    let bump = hps_road::SpeedBump::new(b.height_m, b.length_m).unwrap();
+    let (inputs, t_end) =
+        hps_sim::bump_protocol(&m, bump, b.speed, b.lead_in_s, b.settle_s).unwrap();
+    let run = hps_sim::simulate(&m, &inputs, t_end, &b.sim, &mut |_| {}).unwrap();
+    assert!(run.status.is_finished());
+    let peak = |i: usize| {
+        run.histories.tyre_force[i]
+            .iter()
+            .copied()
+            .fold(0.0, f64::max)
+    };
+    groups
+        .iter()
+        .map(|g| {
+            let f: Vec<f64> = g.iter().map(|&i| peak(i)).collect();
+            let (lo, hi) = f
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
+            (hi - lo) / (f.iter().sum::<f64>() / f.len() as f64)
+        })
+        .collect()
+}
+
+#[test]
+fn two_group_measures_are_the_groups_own_measures() {
+    // The six-axle truck: the front pair F1-F2 and the tridem R1-R2-R3 are
+    // both reached by conductors; the pusher M is in no group.
+    let v = six_axle();
+    assert_eq!(sized_groups(&v), vec![0, 1]);
+    let s = SizingSettings {
+        max_reynolds: None,
+        ..cheap()
+    };
+    let d = 0.02;
+    let m = sizing_measures(&v, &s, &[d]).unwrap();
+    assert!(m.failure.is_none() && m.stochastic_converged);
+    let names: Vec<&str> = m.groups.iter().map(|g| g.name.as_str()).collect();
+    assert_eq!(names, ["front", "tridem"]);
+
+    // Dynamic: each group's DLSC from the spectral analysis of the whole
+    // vehicle (the public path), at each speed; the sizing's value per speed
+    // is their mean, and its measure the mean over the speeds.
+    let model = Model::new(&v.with_conductor_diameter(d).unwrap()).unwrap();
+    let mut all = Vec::new();
+    for (k, &kmh) in s.speeds_kmh.iter().enumerate() {
+        let sp = spectral_load_sharing(
+            &model,
+            &road(&s, kmh),
+            &ValveChoice::StochasticAtRoad(s.stochastic.clone()),
+            &s.quad,
+        )
+        .unwrap();
+        let (front, tridem) = (sp.groups[0].dlsc_percent, sp.groups[1].dlsc_percent);
+        // Same computation: equal to the last bit.
+        assert_eq!(m.groups[0].dlsc_percent[k], front);
+        assert_eq!(m.groups[1].dlsc_percent[k], tridem);
+        assert!((m.dlsc_percent[k] - 0.5 * (front + tridem)).abs() <= 1e-14 * front.max(tridem));
+        all.extend([front, tridem]);
+    }
+    let mean = m.dlsc_percent.iter().sum::<f64>() / m.dlsc_percent.len() as f64;
+    assert!((m.dynamic_percent - mean).abs() <= 1e-14 * mean);
+    // The groups differ, so both count.
+    assert!((m.groups[0].dynamic_percent - m.groups[1].dynamic_percent).abs() > 0.1);
+
+    // Static: the largest of the groups' imbalances, each against a bump
+    // run of its own with plain sample maxima (1 kHz; the parabolic
+    // refinement moves a peak by at most about 1e-5 of it, so the fraction
+    // agrees within 2e-5).
+    let reference = bump_imbalances(&v, d, &s, &[&[0, 1], &[3, 4, 5]]);
+    for (g, r) in m.groups.iter().zip(&reference) {
+        assert!(
+            (g.static_measure - r).abs() <= 2e-5,
+            "{}: {} vs {r}",
+            g.name,
+            g.static_measure
+        );
+    }
+    assert_eq!(
+        m.static_measure,
+        m.groups[0].static_measure.max(m.groups[1].static_measure)
+    );
+
+    // The worst-case measure: the largest DLSC of any group at any speed.
+    let w = sizing_measures(
+        &v,
+        &SizingSettings {
+            dynamic_measure: DynamicMeasure::Worst,
+            ..s.clone()
+        },
+        &[d],
+    )
+    .unwrap();
+    let worst = all.iter().copied().fold(0.0, f64::max);
+    assert_eq!(w.dynamic_percent, worst);
+}
+
+#[test]
+fn a_one_group_vehicle_is_sized_as_before() {
+    // The paper's truck at d = 20 mm with the default settings: the numbers
+    // of the code before several groups were sized (commit 673d89e, the
+    // committed report's `paper_designs`), to the last bit.
+    let m = sizing_measures(&base(), &SizingSettings::default(), &[0.02]).unwrap();
+    assert_eq!(m.static_measure, 0.0006135231222988532);
+    assert_eq!(
+        m.dlsc_percent,
+        [
+            2.264670496551285,
+            6.8129776887529605,
+            9.757592522257827,
+            10.827826440219953
+        ]
+    );
+    assert_eq!(m.dynamic_percent, 7.415766786945506);
+    assert!(m.groups.is_empty(), "one group: no per-group breakdown");
+
+    // Limit case of the two-group truck: with the tridem's group removed,
+    // the sizing measures exactly the front group's part of the two-group
+    // evaluation (the groups do not enter each other's measures).
+    let two = six_axle();
+    let mut one = two.clone();
+    one.groups.truncate(1);
+    let s = SizingSettings {
+        max_reynolds: None,
+        ..cheap()
+    };
+    let (m2, m1) = (
+        sizing_measures(&two, &s, &[0.02]).unwrap(),
+        sizing_measures(&one, &s, &[0.02]).unwrap(),
+    );
+    let front = &m2.groups[0];
+    assert_eq!(m1.static_measure, front.static_measure);
+    assert_eq!(m1.dlsc_percent, front.dlsc_percent);
+    assert_eq!(m1.dynamic_percent, front.dynamic_percent);
+    assert_eq!(m1.bump.unwrap().signed_imbalance, front.signed_imbalance);
+}
+
+#[test]
+fn drivers_sharing_one_sizing_give_the_free_functions_results() {
+    // Sizing::study runs the three drivers in parallel on one cache; each
+    // result must be the one its free function computes alone, bit for
+    // bit, evaluations count included, while the grid is evaluated once.
+    let s = cheap();
+    let b = base();
+    let sizing = Sizing::new(&b, &s).unwrap();
+    let study = sizing.study(0.5, 5).unwrap();
+    let weighted = optimise_weighted(&b, &s, 0.5).unwrap();
+    let front = pareto(&b, &s, 5).unwrap();
+    let schedule = semi_active_schedule(&b, &s).unwrap();
+    assert_eq!(study.weighted, weighted);
+    assert_eq!(study.front, front);
+    assert_eq!(study.schedule, schedule);
+    // The three drivers needed these designs; the shared grid (15 points
+    // and its crossings) ran once, not three times.
+    let needed = weighted.evaluations + front.evaluations + schedule.evaluations;
+    let ran = sizing.progress().evaluations;
+    assert!(
+        ran + 2 * weighted.grid.len() <= needed,
+        "{ran} run, {needed} needed"
+    );
+}

@@ -8,6 +8,7 @@ mod io;
 mod linearise_cmd;
 mod optimise_cmd;
 mod out;
+mod progress;
 mod report_beyond;
 mod report_cmd;
 mod simulate_cmd;

@@ -5,11 +5,9 @@
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
+use hps_model::Vehicle;
 use hps_report::{Axis, Cell, Highlight, Mark, Series, Table, XyFigure, XySeries};
-use hps_study::{
-    optimise_weighted, pareto, semi_active_schedule, DynamicMeasure, Schedule, SizingFront,
-    SizingMeasures, SizingSettings,
-};
+use hps_study::{DynamicMeasure, Schedule, Sizing, SizingFront, SizingMeasures, SizingSettings};
 use serde::Serialize;
 
 use crate::design::{in_range, lim, ranged};
@@ -105,6 +103,64 @@ pub fn settings(
     Ok(s)
 }
 
+/// The groups the sizing measures, named for texts and labels, when there
+/// are several (`front (F1, F2) and tridem (R1, R2, R3)`); `None` for one
+/// group, which the texts call the tandem as the paper does.
+pub fn several_groups(v: &Vehicle) -> Option<String> {
+    let names: Vec<String> = hps_study::sized_groups(v)
+        .into_iter()
+        .map(|g| {
+            let g = &v.groups[g];
+            format!("{} ({})", g.name, g.axles.join(", "))
+        })
+        .collect();
+    match names.as_slice() {
+        [] | [_] => None,
+        [init @ .., last] => Some(format!("{} and {last}", init.join(", "))),
+    }
+}
+
+/// The vehicle's first axle group, named for texts (`group front (F1,
+/// F2)`), when it has several groups (`None`: the texts say tandem, as the
+/// paper does). Table 3, the kerb statics and Fig. 3 use that group.
+pub fn first_of_several_groups(v: &Vehicle) -> Option<String> {
+    (v.groups.len() > 1).then(|| {
+        let g = &v.groups[0];
+        format!("group {} ({})", g.name, g.axles.join(", "))
+    })
+}
+
+/// The columns of a table of designs with several sized groups: each
+/// group's static and dynamic measure, named by group (none with one group).
+pub fn group_columns(m: Option<&SizingMeasures>) -> Vec<String> {
+    m.map(|m| &m.groups)
+        .into_iter()
+        .flatten()
+        .flat_map(|g| {
+            [
+                format!("static_{}_percent", g.name),
+                format!("dynamic_{}_percent", g.name),
+            ]
+        })
+        .collect()
+}
+
+/// The cells of [`group_columns`] for one design.
+pub fn group_cells(m: &SizingMeasures, n: usize) -> Vec<Cell> {
+    let mut cells: Vec<Cell> = m
+        .groups
+        .iter()
+        .flat_map(|g| {
+            [
+                Cell::Num(g.static_measure * 100.0),
+                Cell::Num(g.dynamic_percent),
+            ]
+        })
+        .collect();
+    cells.resize(n, Cell::Num(f64::NAN));
+    cells
+}
+
 fn label_of(m: &SizingMeasures) -> String {
     match m.diameter_m {
         Some(d) => format!("d = {:.2} mm", d * 1e3),
@@ -113,7 +169,7 @@ fn label_of(m: &SizingMeasures) -> String {
 }
 
 /// The front with the paper's designs on the same axes.
-pub fn front_figure(f: &SizingFront) -> XyFigure {
+pub fn front_figure(f: &SizingFront, v: &Vehicle) -> XyFigure {
     let x: Vec<f64> = f
         .points
         .iter()
@@ -156,8 +212,20 @@ pub fn front_figure(f: &SizingFront) -> XyFigure {
         .collect();
     XyFigure {
         caption: "Static against dynamic load sharing over the conductor diameter".into(),
-        x: Axis::linear("Static measure: tandem bump peak imbalance [%]"),
-        y: Axis::linear("Dynamic measure: tandem DLSC [%]"),
+        x: Axis::linear(match several_groups(v) {
+            None => "Static measure: tandem bump peak imbalance [%]".to_string(),
+            Some(_) => format!(
+                "Static measure: largest bump peak imbalance of the groups {} [%]",
+                group_names(v)
+            ),
+        }),
+        y: Axis::linear(match several_groups(v) {
+            None => "Dynamic measure: tandem DLSC [%]".to_string(),
+            Some(_) => format!(
+                "Dynamic measure: DLSC over the groups {} [%]",
+                group_names(v)
+            ),
+        }),
         series: vec![
             XySeries {
                 series: Series::new("Pareto front (Re <= 2300 on the bump)", x, y),
@@ -173,16 +241,23 @@ pub fn front_figure(f: &SizingFront) -> XyFigure {
     }
 }
 
+/// The front as a table; with several sized groups each group's measures
+/// follow in columns named by group.
 pub fn front_table(f: &SizingFront) -> Result<Table> {
-    let mut t = Table::new([
+    let groups = group_columns(f.points.first().map(|p| &p.measures));
+    let mut header: Vec<String> = [
         "diameter_mm",
         "static_imbalance_percent",
         "dynamic_dlsc_percent",
         "knee",
         "status",
-    ])?;
+    ]
+    .map(String::from)
+    .to_vec();
+    header.extend(groups.iter().cloned());
+    let mut t = Table::new(header)?;
     for (i, p) in f.points.iter().enumerate() {
-        t.push_row(vec![
+        let mut row = vec![
             Cell::Num(p.measures.diameter_m.map_or(f64::NAN, |d| d * 1e3)),
             Cell::Num(p.measures.static_measure * 100.0),
             Cell::Num(p.measures.dynamic_percent),
@@ -192,9 +267,38 @@ pub fn front_table(f: &SizingFront) -> Result<Table> {
                 String::new()
             }),
             Cell::Text(format!("{:?}", p.status)),
-        ])?;
+        ];
+        row.extend(group_cells(&p.measures, groups.len()));
+        t.push_row(row)?;
     }
     Ok(t)
+}
+
+/// The sized groups' names, `front, tridem`.
+fn group_names(v: &Vehicle) -> String {
+    hps_study::sized_groups(v)
+        .into_iter()
+        .map(|g| v.groups[g].name.clone())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The static and dynamic measures' description for texts.
+pub fn measures_text(v: &Vehicle, worst: bool) -> (String, String) {
+    let how = if worst { "worst" } else { "mean" };
+    match several_groups(v) {
+        None => (
+            "tandem peak imbalance over the 5 km/h bump".into(),
+            format!("{how} spectral tandem DLSC"),
+        ),
+        Some(groups) => (
+            format!("largest peak imbalance over the 5 km/h bump of the groups {groups}"),
+            format!(
+                "{how} over the groups {} and the speeds of the spectral DLSC",
+                group_names(v)
+            ),
+        ),
+    }
 }
 
 pub fn schedule_table(s: &Schedule) -> Result<Table> {
@@ -241,21 +345,36 @@ pub fn run(a: Args) -> Result<()> {
         a.worst,
         !a.no_reynolds_limit && laminar,
     )?;
-    let weighted = match (a.weight, a.pareto) {
-        (Some(w), _) => Some(optimise_weighted(&vehicle, &s, w)?),
-        (None, None) => Some(optimise_weighted(&vehicle, &s, 0.5)?),
+    // One sizing for every driver asked for: they share the evaluations of
+    // the start grid. Progress on stderr when it is a terminal.
+    let weight = match (a.weight, a.pareto) {
+        (Some(w), _) => Some(w),
+        (None, None) => Some(0.5),
         _ => None,
     };
-    let front = a.pareto.map(|n| pareto(&vehicle, &s, n)).transpose()?;
-    let schedule = a
-        .schedule
-        .then(|| semi_active_schedule(&vehicle, &s))
-        .transpose()?;
+    let solves = usize::from(weight.is_some()) * s.starts
+        + a.pareto.map_or(0, |n| 2 * s.starts + n.saturating_sub(2))
+        + usize::from(a.schedule) * (s.starts + s.speeds_kmh.len());
+    let bar = crate::progress::Bar::new(solves, 1);
+    bar.stage("sizing");
+    let on_progress = |p: hps_study::SizingProgress| bar.sizing(0, p);
+    let computed = (|| -> Result<_> {
+        let sizing = Sizing::new(&vehicle, &s)?.with_progress(&on_progress);
+        let weighted = weight.map(|w| sizing.optimise_weighted(w)).transpose()?;
+        let front = a.pareto.map(|n| sizing.pareto(n)).transpose()?;
+        let schedule = a
+            .schedule
+            .then(|| sizing.semi_active_schedule())
+            .transpose()?;
+        Ok((weighted, front, schedule))
+    })();
+    bar.finish();
+    let (weighted, front, schedule) = computed?;
     let mut files = io::OutputSet::files();
     if let Some(f) = &front {
         files.add(
             a.out.join("pareto.svg"),
-            hps_report::xy_svg(&front_figure(f))?,
+            hps_report::xy_svg(&front_figure(f, &vehicle))?,
         )?;
         files.add(a.out.join("pareto.csv"), hps_report::csv(&front_table(f)?))?;
     }
@@ -283,9 +402,9 @@ pub fn run(a: Args) -> Result<()> {
         crate::out::print(&(serde_json::to_string_pretty(&o)? + "\n"));
         return Ok(());
     }
+    let (static_text, dynamic_text) = measures_text(&vehicle, a.worst);
     outln!(
-        "Conductor sizing: static = tandem peak imbalance over the 5 km/h bump; dynamic = {} spectral tandem DLSC at {:?} km/h on ISO 8608 class {} ({}-{} cycles/m), stochastic valve linearisation at each speed{}",
-        if a.worst { "worst" } else { "mean" },
+        "Conductor sizing: static = {static_text}; dynamic = {dynamic_text} at {:?} km/h on ISO 8608 class {} ({}-{} cycles/m), stochastic valve linearisation at each speed{}",
         s.speeds_kmh,
         s.road_class.letter(),
         s.band.n_min(),

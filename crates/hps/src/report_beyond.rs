@@ -55,6 +55,15 @@ pub fn full_law(base: &Vehicle) -> Vehicle {
     )
 }
 
+/// The sizing settings of the section: no Reynolds constraint (the full law
+/// holds across the transition).
+pub fn full_law_sizing_settings() -> SizingSettings {
+    SizingSettings {
+        max_reynolds: None,
+        ..SizingSettings::default()
+    }
+}
+
 /// The validity map of `base`'s own law: nonlinear runs on the class-A road
 /// of MODEL.md §3.9 (seed 2016, 1000 m after a 3 s ramp-in and 3 s of
 /// settling) for every diameter and speed; the whole run counts.
@@ -196,7 +205,8 @@ fn table3_pair(paper: &Table3, full: &Table3) -> Result<Table> {
 }
 
 /// Builds the section. `paper_frfs` are the main study's FRFs (paper's law)
-/// of the three connected designs; `paper_t2`, `paper_t3` its tables.
+/// of the three connected designs; `paper_t2`, `paper_t3` its tables;
+/// `full_study` the sizing of [`full_law`] under [`full_law_sizing_settings`].
 pub fn section(
     files: &mut Files,
     base: &Vehicle,
@@ -204,6 +214,7 @@ pub fn section(
     paper_t2: &Table2,
     paper_t3: &Table3,
     spectral_only: bool,
+    full_study: hps_study::SizingStudy,
 ) -> Result<(Section, BeyondJson)> {
     let full = full_law(base);
     let connected = [
@@ -237,6 +248,9 @@ pub fn section(
             response: b.response,
         });
     }
+    // With several groups the texts name the first, whose panels and Table 3
+    // these are.
+    let first_group = crate::optimise_cmd::first_of_several_groups(base);
     // The panels of the first axle group (the tandem: G22, G23, G32, G33).
     let group: Vec<usize> = base
         .groups
@@ -279,11 +293,7 @@ pub fn section(
     let t3p = table3_pair(paper_t3, &t3)?;
     let t3p_csv = files.csv("tables/table3_conductor_laws.csv", &t3p);
 
-    // Sizing under the full law: no Reynolds constraint (the law holds there).
-    let sizing = SizingSettings {
-        max_reynolds: None,
-        ..SizingSettings::default()
-    };
+    // Sizing under the full law (computed beside the rest of the study).
     let SizingOutputs {
         weighted,
         front,
@@ -293,7 +303,7 @@ pub fn section(
         front_csv,
         sched_t,
         sched_csv,
-    } = sizing_outputs(files, &full, &sizing, "_full_law")?;
+    } = sizing_outputs(files, &full, full_study, "_full_law")?;
 
     let map = validity_map(base)?;
     let mut map_t = Table::new([
@@ -353,7 +363,7 @@ pub fn section(
         weighted.measures.static_measure * 100.0,
         weighted.measures.dynamic_percent,
         weighted.status,
-        dlsc_change(paper_t3, &t3)
+        dlsc_change(paper_t3, &t3, first_group.as_deref())
     );
     let section = Section {
         id: "conductor-law".into(),
@@ -368,7 +378,10 @@ pub fn section(
                  the unsteady terms stay laminar (an approximation)."
                     .into(),
             ),
-            Block::Figure { src: fig, caption: "Tandem FRFs at d = 10, 20, 30 mm: paper's law against all-regime + unsteady (stochastic valve and conductor linearisation at the reference road)".into() },
+            Block::Figure { src: fig, caption: format!("{} at d = 10, 20, 30 mm: paper's law against all-regime + unsteady (stochastic valve and conductor linearisation at the reference road)", match &first_group {
+                None => "Tandem FRFs".to_string(),
+                Some(g) => format!("FRFs of {g}"),
+            }) },
             Block::Table { table: t2p, caption: "Table 2 under both conductor laws, kN".into(), csv: t2p_csv, sig_digits: 4 },
             Block::Table { table: t3p, caption: "Table 3 under both conductor laws, %".into(), csv: t3p_csv, sig_digits: 4 },
             Block::Paragraph(words),
@@ -427,7 +440,7 @@ pub fn top_speed_dlsc(t: &Table3, design: &str) -> f64 {
 
 /// A sentence on how the spectral DLSC at the highest speed moves from the
 /// paper's law to the full law, design by design (computed, not asserted).
-fn dlsc_change(paper: &Table3, full: &Table3) -> String {
+fn dlsc_change(paper: &Table3, full: &Table3, group: Option<&str>) -> String {
     let top = paper.cells.iter().map(|c| c.speed_kmh).fold(0.0, f64::max);
     let cells: Vec<String> = paper
         .cells
@@ -441,8 +454,9 @@ fn dlsc_change(paper: &Table3, full: &Table3) -> String {
             )
         })
         .collect();
+    let whose = group.map_or("tandem DLSC".to_string(), |g| format!("DLSC of {g}"));
     format!(
-        "Spectral tandem DLSC at {top:.0} km/h, paper's law -> full law: {}.",
+        "Spectral {whose} at {top:.0} km/h, paper's law -> full law: {}.",
         cells.join(", ")
     )
 }

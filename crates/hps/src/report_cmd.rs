@@ -267,15 +267,17 @@ pub(crate) struct SizingOutputs {
 pub(crate) fn sizing_outputs(
     files: &mut Files,
     vehicle: &Vehicle,
-    sizing: &hps_study::SizingSettings,
+    study: hps_study::SizingStudy,
     suffix: &str,
 ) -> Result<SizingOutputs> {
-    let weighted = hps_study::optimise_weighted(vehicle, sizing, 0.5)?;
-    let front = hps_study::pareto(vehicle, sizing, 21)?;
-    let schedule = hps_study::semi_active_schedule(vehicle, sizing)?;
+    let hps_study::SizingStudy {
+        weighted,
+        front,
+        schedule,
+    } = study;
     let front_svg = files.add(
         &format!("optimise/pareto{suffix}.svg"),
-        hps_report::xy_svg(&crate::optimise_cmd::front_figure(&front))?,
+        hps_report::xy_svg(&crate::optimise_cmd::front_figure(&front, vehicle))?,
     );
     let front_t = crate::optimise_cmd::front_table(&front)?;
     let front_csv = files.csv(&format!("tables/pareto{suffix}.csv"), &front_t);
@@ -293,6 +295,48 @@ pub(crate) fn sizing_outputs(
     })
 }
 
+/// The weight of the report's weighted optimum and the points of its fronts.
+const REPORT_WEIGHT: f64 = 0.5;
+const REPORT_FRONT_POINTS: usize = 21;
+
+/// The sizings of sections (h) (the vehicle's own law) and (g2) (the full
+/// conductor law), both at once on a thread of their own, so that they run
+/// beside the rest of the study; progress goes to `bar`.
+type Sizings = (hps_study::SizingStudy, hps_study::SizingStudy);
+
+fn start_sizings(
+    base: &Vehicle,
+    bar: &crate::progress::Bar,
+) -> std::thread::JoinHandle<Result<Sizings>> {
+    let main = (base.clone(), hps_study::SizingSettings::default());
+    let full = (
+        crate::report_beyond::full_law(base),
+        crate::report_beyond::full_law_sizing_settings(),
+    );
+    let bar = bar.clone();
+    std::thread::spawn(move || -> Result<Sizings> {
+        let report = |k: usize| {
+            let bar = bar.clone();
+            move |p: hps_study::SizingProgress| bar.sizing(k, p)
+        };
+        let (on_main, on_full) = (report(0), report(1));
+        let study = |(v, s): &(Vehicle, hps_study::SizingSettings),
+                     on: &(dyn Fn(hps_study::SizingProgress) + Sync)|
+         -> Result<hps_study::SizingStudy> {
+            Ok(hps_study::Sizing::new(v, s)?
+                .with_progress(on)
+                .study(REPORT_WEIGHT, REPORT_FRONT_POINTS)?)
+        };
+        let (a, b) = rayon::join(|| study(&main, &on_main), || study(&full, &on_full));
+        Ok((a?, b?))
+    })
+}
+
+/// Waits for the sizings of [`start_sizings`] (a panic there is resumed here).
+fn join_sizings(h: std::thread::JoinHandle<Result<Sizings>>) -> Result<Sizings> {
+    h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))
+}
+
 /// Computes the whole study in memory. The paper's designs need a conductor
 /// to resize: a vehicle without one is studied as it is (unconnected), and
 /// the sections about conductors (inertance, sizing) are left out with a
@@ -301,6 +345,7 @@ pub fn build(
     vehicle_path: &Path,
     spectral_only: bool,
     law: crate::design::ConductorLawArgs,
+    bar: &crate::progress::Bar,
 ) -> Result<(Files, String)> {
     let base = law.apply(&io::read_vehicle(vehicle_path)?);
     let model0 = Model::new(&base)?;
@@ -326,10 +371,26 @@ pub fn build(
                 .into(),
         );
     }
+    // With several groups the texts name the first group where the paper
+    // speaks of the tandem (Table 3, the kerb and Fig. 3 use that group).
+    let first_group = crate::optimise_cmd::first_of_several_groups(&base);
+    // The sizing measures the groups a conductor reaches.
+    let sizable = connected && grouped && !hps_study::sized_groups(&base).is_empty();
+    if connected && grouped && !sizable {
+        omitted.push(
+            "No axle group has a unit joined by a conductor: the conductor laws beyond the paper (g2) and the conductor \
+             sizing (h), which measure the load sharing of such groups, are left out."
+                .into(),
+        );
+    }
     let mut files = Files::default();
     let mut sections = Vec::new();
     let mut valves = BTreeMap::new();
     let road = RoadSpectrum::reference(&base)?.summary();
+    // The two sizings take most of the time: they start now and run beside
+    // sections (a) to (g).
+    let sizings = sizable.then(|| start_sizings(&base, bar));
+    bar.stage("(a)-(b) model, equilibrium and modes");
 
     // (a) Model and assumptions.
     let params = parameter_table(&base)?;
@@ -410,17 +471,23 @@ pub fn build(
             )),
             Block::Table { table: eq, caption: "Static equilibrium per unit".into(), csv: eq_csv, sig_digits: 5 },
             Block::Table { table: modal, caption: "Modes under the stochastic valve linearisation".into(), csv: modal_csv, sig_digits: 4 },
-            Block::Paragraph(
-                "Off-design statics (beyond the paper): a 50 mm kerb under the intermediate axle, gas charges fixed at \
+            Block::Paragraph(match &first_group {
+                None => "Off-design statics (beyond the paper): a 50 mm kerb under the intermediate axle, gas charges fixed at \
                  the design point. The conductor equalises the tandem exactly (LSC = 1); the unconnected tandem is \
                  statically indeterminate and shares unequally."
                     .into(),
-            ),
+                Some(g) => format!(
+                    "Off-design statics (beyond the paper): a 50 mm kerb under the first axle of {g}, gas charges fixed at \
+                     the design point, the load shares of that group's first two axles. A conductor equalises its group exactly \
+                     (LSC = 1); unconnected, the group is statically indeterminate and shares unequally."
+                ),
+            }),
             Block::Table { table: kerb, caption: "Static load sharing on a kerb".into(), csv: kerb_csv, sig_digits: 4 },
         ],
     });
 
     // (c) Fig. 3 and the FRF matrix.
+    bar.stage("(c) frequency responses");
     let frfs: Vec<DesignFrf> = report_frfs(&base, &designs)?;
     let mut frf_methods = BTreeMap::new();
     for f in &frfs {
@@ -440,7 +507,11 @@ pub fn build(
                 &[(2, 2), (2, 3), (3, 2), (3, 3)],
                 2,
                 2,
-                "Fig. 3 reproduced: tandem tyre-force FRFs",
+                if first_group.is_some() {
+                    "Fig. 3 of the paper: tyre-force FRFs of axles 2 and 3"
+                } else {
+                    "Fig. 3 reproduced: tandem tyre-force FRFs"
+                },
             ))?,
         );
         frf_blocks.push(Block::Figure {
@@ -505,6 +576,7 @@ pub fn build(
     });
 
     // (d) Figs. 4–7: bump histories.
+    bar.stage("(d) bump runs");
     let settings = SimSettings::default();
     let mut bump_blocks = vec![Block::Paragraph(
         "The nonlinear model over a 100 mm x 1 m 1-cos bump at 5 km/h; the front axle reaches it at 0.5 s.".into(),
@@ -558,6 +630,7 @@ pub fn build(
     });
 
     // (e) Tables 2 and 3.
+    bar.stage("(e)-(f) Tables 2 and 3");
     let t2 = table2(&base, &designs, &BumpSettings::default())?;
     let t2_table = table2_table(&t2)?;
     let t2_csv = files.csv("tables/table2.csv", &t2_table);
@@ -593,7 +666,11 @@ pub fn build(
         let t3_table = table3_table(t3)?;
         let t3_csv = files.csv("tables/table3.csv", &t3_table);
         let (rms_s, rms_t) = table3_rms(t3);
-        table_blocks.push(Block::Table { table: t3_table, caption: "Table 3: tandem DLSC, % (spectral under the stochastic linearisation; time domain: nonlinear model on a seeded road)".into(), csv: t3_csv, sig_digits: 4 });
+        let whose = match &first_group {
+            None => "tandem DLSC".to_string(),
+            Some(g) => format!("DLSC of {g}, the first of the vehicle's groups"),
+        };
+        table_blocks.push(Block::Table { table: t3_table, caption: format!("Table 3: {whose}, % (spectral under the stochastic linearisation; time domain: nonlinear model on a seeded road)"), csv: t3_csv, sig_digits: 4 });
         if connected {
             table_blocks.push(Block::Paragraph(format!(
                 "RMS difference from the paper's Table 3: spectral {:.2}{} percentage points. The trends hold (DLSC rises with speed, and with d at high \
@@ -649,6 +726,7 @@ pub fn build(
     }
 
     // (g) Conductor inertance.
+    bar.stage("(g) conductor inertance");
     let t3i = if connected {
         let with_i = base.with_inertance(true);
         let frf_i = report_frfs(
@@ -744,7 +822,13 @@ pub fn build(
 
     // (g2) The conductor beyond the paper's law (needs the paper's designs
     // and a group: a three-axle vehicle with a conductor and a tandem).
-    let beyond = if connected && grouped {
+    bar.stage("(g2) conductor laws: tables and validity map");
+    let sizings = sizings.map(join_sizings).transpose()?;
+    let (main_study, full_study) = match sizings {
+        Some((a, b)) => (Some(a), Some(b)),
+        None => (None, None),
+    };
+    let beyond = if let Some(full_study) = full_study {
         let connected_frfs: Vec<DesignFrf> = frfs
             .iter()
             .filter(|f| f.label != "unconnected")
@@ -762,6 +846,7 @@ pub fn build(
             &t2,
             t3,
             spectral_only,
+            full_study,
         )?;
         sections.push(section);
         Some(json)
@@ -771,7 +856,7 @@ pub fn build(
     };
 
     // (h) The optimiser.
-    let sized = if connected && grouped {
+    let sized = if let Some(main_study) = main_study {
         let SizingOutputs {
             weighted,
             front,
@@ -781,15 +866,21 @@ pub fn build(
             front_csv,
             sched_t,
             sched_csv,
-        } = sizing_outputs(&mut files, &base, &hps_study::SizingSettings::default(), "")?;
-        let mut paper_t = Table::new([
+        } = sizing_outputs(&mut files, &base, main_study, "")?;
+        // With several groups, each group's measures follow, named.
+        let group_columns = crate::optimise_cmd::group_columns(front.paper_designs.first());
+        let mut header: Vec<String> = [
             "design",
             "static_imbalance_percent",
             "dynamic_dlsc_percent",
             "bump_constraints_met",
-        ])?;
+        ]
+        .map(String::from)
+        .to_vec();
+        header.extend(group_columns.iter().cloned());
+        let mut paper_t = Table::new(header)?;
         for m in &front.paper_designs {
-            paper_t.push_row(vec![
+            let mut row = vec![
                 Cell::Text(m.label.clone()),
                 Cell::Num(m.static_measure * 100.0),
                 Cell::Num(m.dynamic_percent),
@@ -798,8 +889,22 @@ pub fn build(
                 } else {
                     "no (Re > 2300)".into()
                 }),
-            ])?;
+            ];
+            row.extend(crate::optimise_cmd::group_cells(m, group_columns.len()));
+            paper_t.push_row(row)?;
         }
+        let measures_words = match crate::optimise_cmd::several_groups(&base) {
+            None => "Static measure: the tandem's peak-force imbalance over the 5 km/h bump (the kerb LSC is exactly 1 for every connected \
+                     diameter, so it cannot trade off). Dynamic measure: the mean spectral tandem DLSC at 60-90 km/h on the class-A road, \
+                     stochastic valve linearisation at each speed."
+                .to_string(),
+            Some(groups) => format!(
+                "Sized groups (those a conductor reaches): {groups}. Static measure: the largest peak-force imbalance of those groups over \
+                 the 5 km/h bump (the kerb LSC is exactly 1 for every connected diameter, so it cannot trade off). Dynamic measure: the \
+                 spectral DLSC averaged over the groups and 60-90 km/h on the class-A road, stochastic valve linearisation at each speed; \
+                 the tables give each group's measures too."
+            ),
+        };
         let paper_csv = files.csv("tables/paper_designs_measures.csv", &paper_t);
         let chosen_mm = weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3;
         sections.push(Section {
@@ -807,9 +912,7 @@ pub fn build(
             title: "(h) Sizing the conductor: optimiser, Pareto front, semi-active schedule".into(),
             blocks: vec![
                 Block::Paragraph(format!(
-                    "Static measure: the tandem's peak-force imbalance over the 5 km/h bump (the kerb LSC is exactly 1 for every connected \
-                     diameter, so it cannot trade off). Dynamic measure: the mean spectral tandem DLSC at 60-90 km/h on the class-A road, \
-                     stochastic valve linearisation at each speed. Constraint: conductor Re <= 2300 on the bump (the laminar law's range). \
+                    "{measures_words} Constraint: conductor Re <= 2300 on the bump (the laminar law's range). \
                      Solver: sequential convex programming on clarabel (finite-difference gradients, damped BFGS, second-order-cone trust region). \
                      For equal weights the chosen diameter is {chosen_mm:.2} mm (static {:.2} %, DLSC {:.2} %, status {:?}).",
                     weighted.measures.static_measure * 100.0,
@@ -854,8 +957,14 @@ pub fn build(
             id: "verdict".into(),
             title: "(i) Verdict".into(),
             blocks: vec![Block::List(vec![
-                "A conductor between the tandem units equalises static load exactly (kerb LSC = 1) and evens out slow, bump-type loads: at d = 20-30 mm both tandem axles peak at about 56 kN instead of 76 and 63 kN unconnected.".into(),
-                "The same conductor lets the tandem's anti-phase wheel hop push oil through it instead of through the damper valves: that mode's damping falls from about 0.3 at 10 mm to 0.01 at 30 mm, and the dynamic load sharing at speed gets worse as d grows. With these parameters no fixed conductor beats the unconnected truck dynamically.".into(),
+                match crate::optimise_cmd::several_groups(&base) {
+                    None => "A conductor between the tandem units equalises static load exactly (kerb LSC = 1) and evens out slow, bump-type loads: at d = 20-30 mm both tandem axles peak at about 56 kN instead of 76 and 63 kN unconnected.".into(),
+                    Some(groups) => format!("Conductors within a group equalise its static load exactly (kerb LSC = 1) and even out slow, bump-type loads; the sizing measures the groups {groups}, the static measure by the worse-shared of them."),
+                },
+                match crate::optimise_cmd::several_groups(&base) {
+                    None => "The same conductor lets the tandem's anti-phase wheel hop push oil through it instead of through the damper valves: that mode's damping falls from about 0.3 at 10 mm to 0.01 at 30 mm, and the dynamic load sharing at speed gets worse as d grows. With these parameters no fixed conductor beats the unconnected truck dynamically.".into(),
+                    Some(_) => "The same conductors let each group's anti-phase wheel hop push oil through them instead of through the damper valves, so its damping falls and the dynamic load sharing at speed gets worse as d grows (the tables give each group's DLSC).".into(),
+                },
                 format!(
                     "For a fixed conductor the designer's choice is about {chosen_mm:.0} mm: the smallest diameter above the Reynolds gap (Re <= 2300 on the bump holds below about 8 mm and above about 19 mm), with the bump peaks equal within {:.1} %. The paper's 10 mm shares the bump loads poorly ({:.0} % imbalance) and breaks the laminar limit.",
                     weighted.measures.static_measure * 100.0,
@@ -931,7 +1040,12 @@ pub fn run(a: Args) -> Result<()> {
     let t0 = std::time::Instant::now();
     // Refuse a target of the wrong kind before the long computation.
     io::check_folder_target(&a.out).with_context(|| format!("--out {}", a.out.display()))?;
-    let (files, _) = build(&a.vehicle, a.spectral_only, a.law)?;
+    let solves = hps_study::SizingSettings::default().study_solves(REPORT_FRONT_POINTS)
+        + crate::report_beyond::full_law_sizing_settings().study_solves(REPORT_FRONT_POINTS);
+    let bar = crate::progress::Bar::new(solves, 2);
+    let built = build(&a.vehicle, a.spectral_only, a.law, &bar);
+    bar.finish();
+    let (files, _) = built?;
     let mut set = io::OutputSet::folder(&a.out);
     for (name, data) in files.0 {
         set.add(name, data)?;
