@@ -267,7 +267,10 @@ fn report(
         let out = Path::new(out);
         io::check_folder_target(out)?;
         let law = hps::design::ConductorLawArgs::from_names(friction, dynamics)?;
-        let (files, _) = report_cmd::build(&self::vehicle(vehicle)?, source, spectral_only, law)?;
+        let bar = hps::progress::Bar::new(0, 2);
+        let built = report_cmd::build(&self::vehicle(vehicle)?, source, spectral_only, law, &bar);
+        bar.finish();
+        let (files, _) = built?;
         report_cmd::write(out, files)
     })
 }

@@ -14,6 +14,7 @@ pub mod io;
 pub mod linearise_cmd;
 pub mod optimise_cmd;
 pub mod out;
+pub mod progress;
 pub mod report_beyond;
 pub mod report_cmd;
 pub mod report_summary;

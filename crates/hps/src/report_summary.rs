@@ -37,6 +37,8 @@ pub struct SummaryInputs<'a> {
     pub omitted: &'a [String],
     /// Number of conductors (the sizing gives every one the same diameter).
     pub n_conductors: usize,
+    /// The groups the sizing measures, named, when there are several.
+    pub sized_groups: Option<String>,
 }
 
 fn unconnected(front: &SizingFront) -> Option<&SizingMeasures> {
@@ -135,14 +137,23 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
     let s_u = unc.map(|u| u.static_measure * 100.0);
     let peak = max(&group_peaks_kn(m, &axles));
     let peak_u = unc.map(|u| max(&group_peaks_kn(u, &axles)));
+    let who = match &inp.sized_groups {
+        Some(g) => format!("the groups {g}"),
+        None => format!("the {group} group"),
+    };
+    let measure_of = if inp.sized_groups.is_some() {
+        "sizing measure".to_string()
+    } else {
+        group.to_string()
+    };
     let fmt_opt = |v: Option<f64>, digits: usize| {
         v.filter(|x| x.is_finite())
             .map_or("n/a".to_string(), |x| format!("{x:.digits$}"))
     };
     blocks.push(Block::Paragraph(format!(
         "Recommended: {} of d = {d_rec:.1} mm{} (the equal-weight optimum of static against dynamic load \
-         sharing of the {group} group, with the {law}). On the 5 km/h bump the {group} axles' peak tyre forces stay \
-         within {:.2} % of each other (unconnected: {} %); on the ISO 8608 class-A road at {top:.0} km/h their DLSC is \
+         sharing of {who}, with the {law}). On the 5 km/h bump the sizing's static measure (peak tyre-force \
+         imbalance) is {:.2} % (unconnected: {} %); on the ISO 8608 class-A road at {top:.0} km/h its DLSC measure is \
          {dlsc:.2} % (unconnected: {} %).",
         if inp.n_conductors > 1 { "conductors" } else { "a conductor" },
         if inp.n_conductors > 1 {
@@ -182,12 +193,12 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
             },
         },
         KeyFact {
-            label: format!("Bump peak imbalance, {group}"),
+            label: format!("Bump peak imbalance, {measure_of}"),
             value: format!("{:.2} %", m.static_measure * 100.0),
             detail: format!("unconnected: {} %", fmt_opt(s_u, 1)),
         },
         KeyFact {
-            label: format!("DLSC at {top:.0} km/h, {group}"),
+            label: format!("DLSC at {top:.0} km/h, {measure_of}"),
             value: format!("{dlsc:.2} %"),
             detail: format!("unconnected: {} %", fmt_opt(dlsc_u, 2)),
         },
