@@ -369,15 +369,15 @@ pub fn section(
         id: "conductor-law".into(),
         title: "(g2) The conductor beyond the paper's law".into(),
         blocks: vec![
-            Block::Paragraph(
+            Block::Paragraph(format!(
                 "The paper's conductor law is laminar (Hagen-Poiseuille) and quasi-steady. Where the trade-off is decided, neither holds: \
-                 the tandem's anti-phase hop near 10 Hz runs the line at Womersley numbers 4-12, and fast roads push the Reynolds number \
+                 {} anti-phase hop near 10 Hz runs the line at Womersley numbers 4-12, and fast roads push the Reynolds number \
                  past 2300. The full law (MODEL.md 3.5a) uses Churchill's friction factor over all regimes with minor losses K = 1.5 and \
                  Womersley's frequency-dependent impedance: exact in the frequency domain (closed at a port of the linear model), fitted \
                  weighting-function states (4 terms, 0.16 % and 0.05 deg over alpha 0.1-50) in the time domain. With all-regime friction \
-                 the unsteady terms stay laminar (an approximation)."
-                    .into(),
-            ),
+                 the unsteady terms stay laminar (an approximation).",
+                if first_group.is_some() { "each group's" } else { "the tandem's" }
+            )),
             Block::Figure { src: fig, caption: format!("{} at d = 10, 20, 30 mm: paper's law against all-regime + unsteady (stochastic valve and conductor linearisation at the reference road)", match &first_group {
                 None => "Tandem FRFs".to_string(),
                 Some(g) => format!("FRFs of {g}"),

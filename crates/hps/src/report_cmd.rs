@@ -527,7 +527,10 @@ pub fn build(
         frf_blocks.push(Block::List(vec![
             "Below body bounce the connected G22 and G33 fall towards zero (the equaliser makes the truck statically determinate); the unconnected ones stay near 2e5 and 1e5 N/m.".into(),
             "Between bounce and wheel hop the connected FRFs are lower on about 2-5 Hz; near 7 Hz the curves cross, so the paper's 2-7 Hz is only roughly reproduced.".into(),
-            "Around wheel hop the unconnected FRFs are lower; the anti-phase tandem hop loses its damping as d grows.".into(),
+            format!(
+                "Around wheel hop the unconnected FRFs are lower; the anti-phase {} hop loses its damping as d grows.",
+                if first_group.is_some() { "group" } else { "tandem" }
+            ),
             "On the lower flank of bounce (0.75-1.6 Hz) the connected FRFs are higher, which the paper's figure does not resolve.".into(),
         ]));
     }
