@@ -564,12 +564,7 @@ impl StagedFile {
     /// Starts the file that will become `target` (refused if `target` is a
     /// folder; missing parent folders are created, stale temporaries swept).
     pub fn create(target: &Path) -> Result<StagedFile> {
-        if fs::metadata(target).is_ok_and(|m| m.is_dir()) {
-            bail!(
-                "cannot write {}: it is a folder, expected a file (or a path that does not exist)",
-                target.display()
-            );
-        }
+        check_file_target(target)?;
         let name = target
             .file_name()
             .and_then(|n| n.to_str())
@@ -744,12 +739,7 @@ impl OutputSet {
             dirs.entry(parent_of(path))
                 .or_default()
                 .push(name.to_string());
-            if fs::metadata(path).is_ok_and(|m| m.is_dir()) {
-                bail!(
-                    "cannot write {}: it is a folder, expected a file (or a path that does not exist)",
-                    path.display()
-                );
-            }
+            check_file_target(path)?;
         }
         for (dir, names) in &dirs {
             create_dirs(txn, dir)?;
@@ -933,6 +923,18 @@ fn resolve_folder(dir: &Path) -> Result<PathBuf> {
         );
     }
     Ok(abs)
+}
+
+/// Refuses a file target that exists as a folder (replacing it would
+/// destroy the folder), before anything is written.
+pub fn check_file_target(path: &Path) -> Result<()> {
+    if fs::metadata(path).is_ok_and(|m| m.is_dir()) {
+        bail!(
+            "cannot write {}: it is a folder, expected a file (or a path that does not exist)",
+            path.display()
+        );
+    }
+    Ok(())
 }
 
 /// Refuses a folder target that exists as a file, or as a folder that is

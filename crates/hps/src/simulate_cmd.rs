@@ -660,12 +660,7 @@ impl Streamed<'_> {
         let partial_path = out.join(format!("{stem}.partial.csv"));
         // Refuse a target of the wrong kind before a long run, not after it.
         for p in [&svg_path, &partial_path] {
-            if std::fs::metadata(p).is_ok_and(|m| m.is_dir()) {
-                bail!(
-                    "cannot write {}: it is a folder, expected a file (or a path that does not exist); nothing was run",
-                    p.display()
-                );
-            }
+            io::check_file_target(p).context("nothing was run")?;
         }
         let staged = StagedFile::create(&csv_path).with_context(|| {
             format!("--out {}: the run's files were not written", out.display())
