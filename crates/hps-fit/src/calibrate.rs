@@ -296,6 +296,16 @@ impl Calibration {
             .collect();
         let mut vehicle = self.vehicle_at(&values).map_err(FitError::Setup)?;
         let names: Vec<&str> = self.targets.iter().map(|t| t.name.as_str()).collect();
+        vehicle.description = format!(
+            "{} Fitted by hps fit to {} (free: {}); see provenance.",
+            vehicle.description.trim_end(),
+            names.join(", "),
+            parameters
+                .iter()
+                .map(|p| p.path.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
         for p in &parameters {
             let key = p.path.replace("[*]", "[]");
             let was = vehicle

@@ -521,14 +521,27 @@ pub fn minimise(
             }
         }
     }
+    // A variable within 1e-9 of the box width from a bound is on it (the
+    // interior-point step stops a hair inside): snap it there.
+    let mut at_bound = vec![false; p];
+    let mut snapped = false;
+    for j in 0..p {
+        let tol = 1e-9 * (hi[j] - lo[j]);
+        for b in [lo[j], hi[j]] {
+            if (u[j] - b).abs() <= tol {
+                at_bound[j] = true;
+                snapped |= u[j] != b;
+                u[j] = b;
+            }
+        }
+    }
+    if snapped {
+        r = evaluate(f, &u, m).map_err(LsqError::Start)?;
+        c = cost(&r);
+        evaluations += 1;
+    }
     let (jacobian, n) = jacobian_with_error(f, &u, &r, lo, hi, s.fd_step)?;
     evaluations += n;
-    let at_bound = (0..p)
-        .map(|j| {
-            let tol = 1e-9 * (hi[j] - lo[j]);
-            u[j] - lo[j] <= tol || hi[j] - u[j] <= tol
-        })
-        .collect();
     Ok(LsqResult {
         u,
         residuals: r,

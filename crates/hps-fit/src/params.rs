@@ -375,7 +375,15 @@ impl FreeParameter {
     }
 
     /// The value of scaled variable `u`.
+    /// The bounds' own scaled values give the bounds exactly (`exp(ln hi)`
+    /// may differ from `hi` in the last bit).
     pub fn from_scaled(&self, u: f64) -> f64 {
+        if u == self.to_scaled(self.lo) {
+            return self.lo;
+        }
+        if u == self.to_scaled(self.hi) {
+            return self.hi;
+        }
         match self.scale {
             Scale::Log => u.exp(),
             Scale::Linear => self.lo + u * (self.hi - self.lo),

@@ -381,6 +381,20 @@ fn designed(v: &Vehicle, d: &Option<Design>) -> Result<Model, String> {
     Model::new(&v).map_err(|e| e.to_string())
 }
 
+/// A target's speed, km/h, within the range of a vehicle's reference-road
+/// speed ([`hps_model::vehicle::limits::ROAD_SPEED`], m/s).
+fn speed_of(what: &str, kmh: f64) -> Result<Speed, String> {
+    let l = hps_model::vehicle::limits::ROAD_SPEED;
+    if !(kmh.is_finite() && l.lo <= kmh / 3.6 && kmh / 3.6 <= l.hi) {
+        return Err(format!(
+            "{what} = {kmh} km/h: expected a speed from {:.1} to {:.1} km/h",
+            l.lo * 3.6,
+            l.hi * 3.6
+        ));
+    }
+    Speed::from_kmh(kmh).map_err(|e| e.to_string())
+}
+
 /// Wraps `x` by multiples of 360 to the one nearest `reference`.
 fn nearest_turn(x: f64, reference: f64) -> f64 {
     x - 360.0 * ((x - reference) / 360.0).round()
@@ -470,7 +484,7 @@ impl Target {
                 let settings = BumpSettings {
                     height_m: f.bump_height_m,
                     length_m: f.bump_length_m,
-                    speed: Speed::from_kmh(f.speed_kmh).map_err(|e| e.to_string())?,
+                    speed: speed_of("speed_kmh", f.speed_kmh)?,
                     ..BumpSettings::default()
                 };
                 (Eval::Table2 { settings, rows }, *weight)
@@ -507,6 +521,7 @@ impl Target {
                         sigma: need("sigma_percent", c.sigma_percent, default)? * 1e-2,
                         unit: "",
                     });
+                    speed_of(&format!("cell {} speed_kmh", d.label()), c.speed_kmh)?;
                     cells.push((d, c.speed_kmh));
                 }
                 let settings = Table3Settings {
@@ -624,7 +639,7 @@ impl Target {
                     }
                 }
                 let d = design_of(design)?;
-                let speed = Speed::from_kmh(*speed_kmh).map_err(|e| e.to_string())?;
+                let speed = speed_of("speed_kmh", *speed_kmh)?;
                 let model = designed(base, &d)?;
                 let mut idx = Vec::new();
                 for (ai, a) in base.axles.iter().enumerate() {
@@ -888,4 +903,80 @@ impl Target {
             .map(|(e, p)| self.weight * (p - e.observed) / e.sigma)
             .collect()
     }
+}
+
+/// The paper's Tables 2 and 3 as published (Saglam & Unlusoy 2016), as
+/// targets: peak tyre forces over the 0.10 m × 1.0 m bump at 5 km/h
+/// (σ 1 kN) and the tandem DLSC at 60–90 km/h (σ 0.25 percentage
+/// points) on the class A road of 0.01–0.5 cycles/m (the paper's class and
+/// band are unknown: MODEL.md §5's assumption). `fixtures/saglam2016-targets.json`
+/// is this, written out.
+pub fn paper_targets() -> Vec<(String, TargetSpec)> {
+    use hps_study::{PAPER_TABLE2_KN, PAPER_TABLE3_PERCENT, PAPER_TABLE3_SPEEDS_KMH};
+    let designs = Design::paper();
+    let names = ["F", "M", "R"];
+    let rows: Vec<Value> = designs
+        .iter()
+        .enumerate()
+        .map(|(c, d)| {
+            serde_json::json!({
+                "design": d.label(),
+                "conductor_diameter_mm": d.diameter_mm(),
+                "axles": (0..3).map(|a| serde_json::json!({"name": names[a], "peak_kn": PAPER_TABLE2_KN[a][c]})).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let cells: Vec<Value> = designs
+        .iter()
+        .enumerate()
+        .flat_map(|(c, d)| {
+            PAPER_TABLE3_SPEEDS_KMH
+                .iter()
+                .enumerate()
+                .map(move |(s, v)| {
+                    serde_json::json!({
+                        "design": d.label(),
+                        "conductor_diameter_mm": d.diameter_mm(),
+                        "speed_kmh": v,
+                        "dlsc_percent": PAPER_TABLE3_PERCENT[c][s],
+                    })
+                })
+        })
+        .collect();
+    vec![
+        (
+            "paper Table 2".to_string(),
+            TargetSpec::Table2 {
+                file: None,
+                data: Some(serde_json::json!({
+                    "bump_height_m": 0.1, "bump_length_m": 1.0, "speed_kmh": 5.0, "rows": rows,
+                })),
+                sigma_kn: Some(1.0),
+                weight: None,
+            },
+        ),
+        (
+            "paper Table 3".to_string(),
+            TargetSpec::Table3 {
+                file: None,
+                data: Some(serde_json::json!({
+                    "road_class": "A", "band_cycles_per_m": [0.01, 0.5], "cells": cells,
+                })),
+                sigma_percent: Some(0.25),
+                weight: None,
+            },
+        ),
+    ]
+}
+
+/// A target file: `{"description": …, "targets": [ {"kind": …}, … ]}`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TargetFile {
+    #[serde(default)]
+    pub description: String,
+    /// Names of the targets, in order (default: `<file>#<k> (<kind>)`).
+    #[serde(default)]
+    pub names: Vec<String>,
+    pub targets: Vec<TargetSpec>,
 }

@@ -27,6 +27,8 @@ pub mod lim {
     pub const FREQUENCY_HZ: Range<f64> = (1e-3, 1e3, "Hz");
     pub const POINTS: Range<usize> = (2, 100_000, "points");
     pub const PARETO: Range<usize> = (2, 201, "points");
+    /// `fit --max-iterations`.
+    pub const ITERATIONS: Range<usize> = (1, 1000, "iterations");
     pub const WEIGHT: Range<f64> = (0.0, 1.0, "(dimensionless)");
     /// Each end of `--band`, `--band-cycles-per-m`.
     pub const BAND_CYCLES_PER_M: Range<f64> = (1e-3, 10.0, "cycles/m");

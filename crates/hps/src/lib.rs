@@ -9,6 +9,7 @@
 //! system or the terminal; the numerical crates below never do.
 
 pub mod design;
+pub mod fit_cmd;
 pub mod frf_cmd;
 pub mod io;
 pub mod linearise_cmd;
@@ -16,6 +17,7 @@ pub mod optimise_cmd;
 pub mod out;
 pub mod progress;
 pub mod report_beyond;
+pub mod report_calibration;
 pub mod report_cmd;
 pub mod report_summary;
 pub mod simulate_cmd;
@@ -48,6 +50,8 @@ pub enum Command {
     /// Nonlinear time-domain run over a speed bump or a random road.
     #[command(subcommand)]
     Simulate(simulate_cmd::Which),
+    /// Calibrate vehicle-file fields to targets (bump peaks, DLSC, FRFs, histories, modes).
+    Fit(fit_cmd::Args),
 }
 
 impl Cli {
@@ -62,6 +66,7 @@ impl Cli {
             Command::Report(a) => report_cmd::run(a),
             Command::Optimise(a) => optimise_cmd::run(a),
             Command::Table3(a) => tables_cmd::run3(a),
+            Command::Fit(a) => fit_cmd::run(a),
         }
     }
 }

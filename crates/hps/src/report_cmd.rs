@@ -78,6 +78,9 @@ struct StudyJson<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     conductor_beyond_paper: Option<&'a crate::report_beyond::BeyondJson>,
     statics: Vec<StaticsJson>,
+    /// The calibration to the paper's tables (section e2).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    calibration: Option<&'a hps_fit::calibrate::FitResult>,
     #[serde(skip_serializing_if = "Option::is_none")]
     optimiser: Option<OptimiserJson<'a>>,
     /// Sections left out for this vehicle, and why.
@@ -398,6 +401,11 @@ pub fn build(
     // The two sizings take most of the time: they start now and run beside
     // sections (a) to (g).
     let sizings = sizable.then(|| start_sizings(&base, bar));
+    // The calibration to the paper's tables runs beside them too.
+    let calibration = (connected && grouped && hps_study::has_paper_layout(&model0)).then(|| {
+        let b = base.clone();
+        std::thread::spawn(move || crate::report_calibration::paper_fit(&b))
+    });
     bar.stage("(a)-(b) model, equilibrium and modes");
 
     // (a) Model and assumptions.
@@ -743,6 +751,18 @@ pub fn build(
         blocks: table_blocks,
     });
 
+    // (e2) Calibration to the paper's tables.
+    let calibrated = match calibration {
+        Some(h) => {
+            let fit = h
+                .join()
+                .map_err(|_| anyhow::anyhow!("the calibration thread panicked"))??;
+            sections.push(crate::report_calibration::section(&fit, &mut files)?);
+            Some(fit)
+        }
+        None => None,
+    };
+
     // (f) Spectral vs time domain.
     if let Some(t3) = &t3 {
         let mut cmp = Table::new([
@@ -1066,6 +1086,7 @@ pub fn build(
         table3_inertance_spectral: t3i.as_ref(),
         conductor_beyond_paper: beyond.as_ref(),
         statics,
+        calibration: calibrated.as_ref(),
         optimiser: sized
             .as_ref()
             .map(|(weighted, front, schedule, _)| OptimiserJson {
