@@ -70,14 +70,15 @@ impl Default for LsqSettings {
 pub enum Stop {
     /// An accepted step lowered the cost by less than `cost_rel_tol`.
     CostStalled,
-    /// The step became shorter than `step_tol`.
+    /// An accepted step was shorter than `step_tol`.
     SmallStep,
     /// The projected gradient vanished (a minimum, possibly on a bound).
     SmallGradient,
     /// The residuals are zero to rounding.
     ZeroResidual,
-    /// No step lowered the cost even with very large damping (the cost is
-    /// at its noise floor).
+    /// No step lowered the cost, down to steps shorter than `step_tol`:
+    /// a (local) minimum to within the residuals' noise, where the
+    /// Gauss–Newton model predicts no reduction the noise does not hide.
     DampingLimit,
     /// `max_iterations` Jacobians were used.
     MaxIterations,
@@ -473,10 +474,6 @@ pub fn minimise(
         loop {
             let d = lm_step(&gram, &g, &u, lo, hi, lambda)?;
             let dinf = d.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-            if dinf < s.step_tol {
-                stop = Stop::SmallStep;
-                break 'outer;
-            }
             let un: Vec<f64> = (0..p).map(|j| (u[j] + d[j]).clamp(lo[j], hi[j])).collect();
             // Predicted reduction of ‖r + J d‖² from ‖r‖².
             let mut jd2 = 0.0;
@@ -488,6 +485,7 @@ pub fn minimise(
             let predicted = -(2.0 * gd + jd2);
             evaluations += 1;
             let trial = evaluate(f, &un, m);
+
             let (rho, rn, cn) = match trial {
                 Ok(rn) => {
                     let cn = cost(&rn);
@@ -511,11 +509,15 @@ pub fn minimise(
                     stop = Stop::CostStalled;
                     break 'outer;
                 }
+                if dinf < s.step_tol {
+                    stop = Stop::SmallStep;
+                    break 'outer;
+                }
                 break;
             }
             lambda *= nu;
             nu *= 2.0;
-            if lambda > 1e16 {
+            if dinf < s.step_tol || lambda > 1e16 {
                 stop = Stop::DampingLimit;
                 break 'outer;
             }

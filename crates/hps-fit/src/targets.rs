@@ -842,6 +842,7 @@ impl Target {
                     .map_err(|x| x.to_string())?;
                 let settings = SimSettings {
                     sample_rate_hz: *rate_hz,
+                    rtol: 1e-9,
                     ..SimSettings::default()
                 };
                 let t_end = (*samples - 1) as f64 / rate_hz;

@@ -319,3 +319,63 @@ fn a_pair_entering_as_a_product_is_reported_as_not_determined() {
         fit.singular_values
     );
 }
+
+/// A measured tyre-force history over a measured road profile (the CSV
+/// forms of `hps simulate road --profile-csv`): the nonlinear run of the
+/// perturbed truck over a 30 m road of two 20 mm humps at 20 km/h, sampled
+/// at 100 Hz, is fitted back to the four perturbed values to 1e-4
+/// relative (noise-free).
+#[test]
+fn a_tyre_force_history_is_fitted_back() {
+    let base = paper();
+    let t = truth(&base);
+    let mut road = String::from("distance_m,height_m\n");
+    for k in 0..=300 {
+        let x = k as f64 * 0.1;
+        let hump = |c: f64| {
+            if (x - c).abs() < 0.5 {
+                0.01 * (1.0 + (2.0 * std::f64::consts::PI * (x - c)).cos())
+            } else {
+                0.0
+            }
+        };
+        road += &format!("{x},{}\n", hump(8.0) + hump(17.0));
+    }
+    let m = Model::new(&t).unwrap();
+    let speed = hps_road::Speed::from_kmh(20.0).unwrap();
+    let profile = hps_road::MeasuredRoad::from_csv(&road).unwrap();
+    let inputs =
+        hps_road::AxleInputs::new(profile, speed, m.axles.iter().map(|a| a.x).collect(), 0.0)
+            .unwrap();
+    let settings = hps_sim::SimSettings {
+        sample_rate_hz: 100.0,
+        ..Default::default()
+    };
+    let run = hps_sim::simulate(&m, &inputs, 4.0, &settings, &mut |_| {}).unwrap();
+    let h = &run.histories;
+    let mut csv = String::from("time_s,F_t_F_n,F_t_M_n,F_t_R_n\n");
+    for k in 0..h.time.len() {
+        csv += &format!(
+            "{},{},{},{}\n",
+            h.time[k], h.tyre_force[0][k], h.tyre_force[1][k], h.tyre_force[2][k]
+        );
+    }
+    let spec = TargetSpec::History {
+        file: "forces.csv".into(),
+        road: "road.csv".into(),
+        speed_kmh: 20.0,
+        design: None,
+        axles: None,
+        sigma_n: Some(100.0),
+        weight: None,
+    };
+    let target = Target::new("history", &spec, &[csv, road], &base).unwrap();
+    assert_eq!(target.entries.len(), 3 * h.time.len());
+    let cal = Calibration::new(&base, &FREE.map(String::from), vec![target]).unwrap();
+    let fit = cal.fit(&FitSettings::default()).unwrap();
+    assert!(fit.converged, "{:?}", fit.stop);
+    for (p, truth) in fit.parameters.iter().zip(TRUTH) {
+        let rel = (p.value - truth).abs() / truth;
+        assert!(rel < 1e-4, "{}: {} vs {truth} ({rel:e})", p.path, p.value);
+    }
+}
