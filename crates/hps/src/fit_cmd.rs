@@ -353,6 +353,21 @@ pub fn run(a: Args) -> Result<()> {
             c.conductor_friction,
             c.conductor_dynamics
         );
+        let ties: Vec<String> = choices
+            .iter()
+            .filter(|x| {
+                !std::ptr::eq(*x, c)
+                    && (x.cost_fitted - c.cost_fitted).abs() <= 1e-6 * c.cost_fitted.max(1e-9)
+            })
+            .map(|x| format!("{}, {}", x.conductor_friction, x.conductor_dynamics))
+            .collect();
+        if !ties.is_empty() {
+            outln!(
+                "note: {} fit{} as well: the targets cannot tell these laws apart (the first in the order laminar, all-regime x quasi-steady, inertance, unsteady is kept)",
+                ties.join("; "),
+                if ties.len() == 1 { "s" } else { "" }
+            );
+        }
         best
     } else {
         let base = a.law.apply(&file);

@@ -137,9 +137,19 @@ pub fn section(f: &FitResult, files: &mut Files) -> Result<Section> {
         .map(|e| format!("{} ({:+.1} sigma)", e.label, e.residual_fitted))
         .collect();
     if !out.is_empty() {
+        let connected_dlsc = out
+            .iter()
+            .any(|e| e.contains("DLSC") && e.starts_with("d = "));
         blocks.push(Block::Paragraph(format!(
-            "Out of reach (beyond 2 sigma after the fit): {}.",
-            out.join("; ")
+            "Out of reach (beyond 2 sigma after the fit): {}.{}",
+            out.join("; "),
+            if connected_dlsc {
+                " The connected designs' DLSC at speed is where the paper's conductor law (laminar, quasi-steady) is outside its \
+                 validity (see the note of section (e)); section (g2) recomputes Table 3 with the conductor law beyond the paper, \
+                 without any fit."
+            } else {
+                ""
+            }
         )));
     }
     if let Some(t2) = f

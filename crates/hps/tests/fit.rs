@@ -369,3 +369,84 @@ fn the_fitted_fixture_matches_the_committed_report() {
         }
     }
 }
+
+/// A discrete choice compared by fitting each: targets written from the
+/// truck with conductor inertance (d = 10 mm, where the line's inertance
+/// shapes the tandem's anti-phase mode) are fitted best with the
+/// inertance law among the six conductor laws, and the fit recovers the
+/// valve area there (1e-4; the truth is 7.0e-5 m²). The FRF is of the
+/// tangent linearisation at rest, where Churchill's all-regime friction
+/// equals the laminar law (Re → 0), so laminar and all-regime tie and the
+/// command says so; the first of them, laminar, is kept.
+#[test]
+fn each_conductor_law_picks_the_law_the_targets_came_from() {
+    let d = tmp("laws");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fixture()).unwrap()).unwrap();
+    for u in v["units"].as_array_mut().unwrap() {
+        u["valve"]["area_m2"] = 7.0e-5.into();
+    }
+    let truth = d.join("truth.json");
+    std::fs::write(&truth, v.to_string()).unwrap();
+    let t = truth.to_str().unwrap();
+    let p = |n: &str| d.join(n).display().to_string();
+    ok(&hps(&[
+        "frf",
+        t,
+        "--designs",
+        "10",
+        "--valve",
+        "tangent",
+        "--points",
+        "40",
+        "--from-hz",
+        "0.5",
+        "--to-hz",
+        "20",
+        "--conductor-dynamics",
+        "inertance",
+        "--out",
+        &p("frf"),
+    ]));
+    std::fs::write(
+        d.join("targets.json"),
+        r#"{"targets": [{"kind": "frf", "file": "frf/frf_d10mm.csv", "design": 10, "valve": "tangent", "sigma_db": 0.1, "sigma_deg": 1}]}"#,
+    )
+    .unwrap();
+    let out = hps(&[
+        "fit",
+        &fixture(),
+        "--targets",
+        &p("targets.json"),
+        "--free",
+        "units[*].valve.area_m2=1e-5,1.5e-4",
+        "--each-conductor-law",
+        "--json",
+        &p("fit.json"),
+    ]);
+    ok(&out);
+    let fit: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("fit.json")).unwrap()).unwrap();
+    let choices = fit["conductor_law_choices"].as_array().unwrap();
+    assert_eq!(choices.len(), 6);
+    let best = choices
+        .iter()
+        .min_by(|a, b| {
+            a["cost_fitted"]
+                .as_f64()
+                .unwrap()
+                .total_cmp(&b["cost_fitted"].as_f64().unwrap())
+        })
+        .unwrap();
+    assert_eq!(best["conductor_friction"], "laminar", "{choices:?}");
+    assert_eq!(best["conductor_dynamics"], "inertance", "{choices:?}");
+    // The winner reproduces the targets (cost at the noise floor), the others do not.
+    assert!(best["cost_fitted"].as_f64().unwrap() < 1e-6, "{choices:?}");
+    let value = fit["fit"]["parameters"][0]["value"].as_f64().unwrap();
+    assert!((value - 7.0e-5).abs() < 7.0e-9, "{value}");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("all-regime, inertance fits as well"),
+        "{text}"
+    );
+}
