@@ -193,7 +193,8 @@ fn report_is_complete_repeatable_and_matches_the_committed_one() {
     // 1e-7, whose step sequence can differ in the last bits between CPUs
     // (1e-5); the optimiser stops within its own tolerances (1 µm of
     // diameter, 1e-7 of the objective) on measures that contain the bump
-    // run (1e-4). Figures and the page: numbers as drawn or printed (to 4
+    // run (1e-4), and so does the calibration (section e2: its steps stop
+    // below 1e-9 scaled units, its cost stalls at 1e-10). Figures and the page: numbers as drawn or printed (to 4
     // significant digits, 1e-3; SVG coordinates within a pixel).
     let committed = root().join("reports/saglam2016");
     let rel = |p: &Path| -> Vec<PathBuf> {
@@ -211,7 +212,7 @@ fn report_is_complete_repeatable_and_matches_the_committed_one() {
         "tables/kerb_statics.csv",
         "tables/table3_inertance_spectral.csv",
     ];
-    let optimiser = ["pareto", "schedule"];
+    let optimiser = ["pareto", "schedule", "calibration"];
     for f in rel(&committed) {
         let (c, g) = (committed.join(&f), a.join(&f));
         let name = f.to_string_lossy().to_string();
