@@ -407,7 +407,9 @@ impl Calibration {
             String::new()
         };
         let spread = if sigma.is_finite() {
-            if all_log {
+            if all_log && sigma > 3f64.ln() * 3.0 {
+                format!("1σ along it: more than a factor {:.0}", 27.0)
+            } else if all_log {
                 format!("1σ along it: a factor {:.3}", sigma.exp())
             } else {
                 format!("1σ along it: {sigma:.3} scaled units")

@@ -481,10 +481,16 @@ impl Target {
                     }
                     rows.push((d, idx));
                 }
+                // Integrated at rtol 1e-9 so that the peaks are smooth in
+                // the parameters well below the finite-difference step.
                 let settings = BumpSettings {
                     height_m: f.bump_height_m,
                     length_m: f.bump_length_m,
                     speed: speed_of("speed_kmh", f.speed_kmh)?,
+                    sim: SimSettings {
+                        rtol: 1e-9,
+                        ..SimSettings::default()
+                    },
                     ..BumpSettings::default()
                 };
                 (Eval::Table2 { settings, rows }, *weight)

@@ -21,7 +21,7 @@ pub use modal::{modes, Mode, ModeKind};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 use hps_lti::{LtiError, Signal, StateSpace};
-use hps_model::{Model, StateLayout};
+use hps_model::Model;
 
 /// How each damper valve's law, and each conductor's quasi-steady friction
 /// law, is replaced by a linear resistance.
@@ -277,12 +277,13 @@ pub fn second_order(
         model.axles.len(),
         model.units.len(),
     );
+    let kin = &model.kinematics;
+    // ΔV_g = A_p δ − Σ s_uc V_c: the stroke rows of the one kinematics.
     let mut w = Mat::<f64>::zeros(nu, nq);
     for (ui, up) in model.units.iter().enumerate() {
-        let a = &model.axles[up.axle];
-        w[(ui, StateLayout::Z)] = -up.area;
-        w[(ui, StateLayout::THETA)] = -up.area * a.lever;
-        w[(ui, lay.z_u(up.axle))] = up.area;
+        for &(k, c) in &kin.stroke[ui] {
+            w[(ui, k)] += up.area * c;
+        }
         for c in 0..model.conductors.len() {
             w[(ui, lay.volume(c))] = -model.incidence(ui, c);
         }
@@ -290,17 +291,22 @@ pub fn second_order(
     let mut mass = Mat::<f64>::zeros(nq, nq);
     let mut damping = Mat::<f64>::zeros(nq, nq);
     let mut stiffness = Mat::<f64>::zeros(nq, nq);
-    mass[(0, 0)] = model.body_mass;
-    mass[(1, 1)] = model.pitch_inertia;
+    for (k, m) in kin.inertia.iter().enumerate() {
+        mass[(k, k)] = *m;
+    }
     let mut forcing_k = Mat::<f64>::zeros(nq, na);
     let mut forcing_c = Mat::<f64>::zeros(nq, na);
-    for (ai, a) in model.axles.iter().enumerate() {
-        let k = lay.z_u(ai);
-        mass[(k, k)] = a.m_u;
-        stiffness[(k, k)] += a.k_t;
-        damping[(k, k)] += a.c_t;
-        forcing_k[(k, ai)] = a.k_t;
-        forcing_c[(k, ai)] = a.c_t;
+    // Tyre t (road input t): F_t = k_t (z_r − T_t q) + c_t (ż_r − T_t q̇).
+    for (t, a) in model.axles.iter().enumerate() {
+        let row = &kin.tyre[t];
+        for &(i, ci) in row {
+            for &(j, cj) in row {
+                stiffness[(i, j)] += a.k_t * ci * cj;
+                damping[(i, j)] += a.c_t * ci * cj;
+            }
+            forcing_k[(i, t)] += a.k_t * ci;
+            forcing_c[(i, t)] += a.c_t * ci;
+        }
     }
     for (c, cd) in model.conductors.iter().enumerate() {
         let k = lay.volume(c);
@@ -580,8 +586,10 @@ fn build(
     let zero_u = || vec![0.0; n_in];
     for (ai, ax) in model.axles.iter().enumerate() {
         let (mut cx, cd, mut d0, mut d1) = (zero_x(), zero_x(), zero_u(), zero_u());
-        cx[lay.z_u(ai)] = -ax.k_t;
-        cx[nq + lay.z_u(ai)] = -ax.c_t;
+        for &(k, c) in &model.kinematics.tyre[ai] {
+            cx[k] -= ax.k_t * c;
+            cx[nq + k] -= ax.c_t * c;
+        }
         d0[ai] = ax.k_t;
         d1[ai] = ax.c_t;
         rows.push(OutputRow(

@@ -6,7 +6,7 @@
 //! heave (m), pitch (rad) and oil volume (m³) compare on one scale.
 
 use faer::c64;
-use hps_model::Model;
+use hps_model::{Coordinate, Model};
 
 use crate::{LinearError, Linearisation};
 
@@ -105,16 +105,14 @@ fn classify(model: &Model, share: &[f64], phi: impl Fn(usize) -> c64) -> ModeKin
     let k = (0..share.len())
         .max_by(|&i, &j| share[i].total_cmp(&share[j]))
         .unwrap_or(0);
-    if k == 0 {
-        return ModeKind::BodyBounce;
-    }
-    if k == 1 {
-        return ModeKind::Pitch;
-    }
     if k >= lay.n_mech() {
         return ModeKind::Conductor(model.conductors[k - lay.n_mech()].name.clone());
     }
-    let axle = k - 2;
+    let axle = match model.kinematics.coords[k] {
+        Coordinate::BodyHeave => return ModeKind::BodyBounce,
+        Coordinate::BodyPitch => return ModeKind::Pitch,
+        Coordinate::AxleHeave(a) => a,
+    };
     let name = &model.axles[axle].name;
     for g in &model.vehicle.groups {
         if !g.axles.contains(name) {
@@ -126,10 +124,11 @@ fn classify(model: &Model, share: &[f64], phi: impl Fn(usize) -> c64) -> ModeKin
             .iter()
             .filter(|b| *b != name)
             .filter_map(|b| model.vehicle.axle_index(b))
-            .max_by(|&i, &j| share[lay.z_u(i)].total_cmp(&share[lay.z_u(j)]));
+            .filter_map(|b| model.kinematics.axle_heave(b))
+            .max_by(|&i, &j| share[i].total_cmp(&share[j]));
         if let Some(p) = partner {
-            if share[lay.z_u(p)] >= 0.25 * share[k] {
-                let corr = (phi(k) * phi(lay.z_u(p)).conj()).re;
+            if share[p] >= 0.25 * share[k] {
+                let corr = (phi(k) * phi(p).conj()).re;
                 return if corr >= 0.0 {
                     ModeKind::GroupInPhase(g.name.clone())
                 } else {

@@ -7,6 +7,7 @@
 //! file or terminal IO: the CLI reads the file and hands the text over.
 
 pub mod conductor;
+pub mod kinematics;
 pub mod model;
 pub mod statics;
 pub mod valve;
@@ -14,6 +15,7 @@ pub mod vehicle;
 pub mod womersley;
 
 pub use conductor::{ConductorLaw, Dynamics as ConductorDynamics, Friction as ConductorFriction};
+pub use kinematics::{Coordinate, Kinematics};
 pub use model::{
     AxleParams, ConductorParams, Internals, Model, ModelError, StateLayout, UnitParams,
 };

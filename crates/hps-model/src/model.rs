@@ -7,6 +7,7 @@
 //! tyre force for lift-off) are rebuilt from the static values.
 
 use crate::conductor::ConductorLaw;
+use crate::kinematics::{dot, Kinematics};
 use crate::valve::ValveLaw;
 use crate::vehicle::{Vehicle, VehicleError};
 use crate::{G, P_ATM};
@@ -195,6 +196,8 @@ pub struct Model {
     pub vehicle: Vehicle,
     pub axles: Vec<AxleParams>,
     pub units: Vec<UnitParams>,
+    /// The mechanism: coordinates, inertias, strokes and tyre displacements.
+    pub kinematics: Kinematics,
     pub conductors: Vec<ConductorParams>,
     /// Sprung mass, kg.
     pub body_mass: f64,
@@ -476,12 +479,21 @@ impl Model {
                 .collect(),
             n_terms: crate::womersley::WEIGHTING_TERMS.len(),
         };
+        let kinematics = Kinematics::half_vehicle(
+            body_mass,
+            vehicle.body.pitch_inertia_kg_m2,
+            &axles.iter().map(|a| a.m_u).collect::<Vec<_>>(),
+            &axles.iter().map(|a| a.lever).collect::<Vec<_>>(),
+            &units.iter().map(|u| u.axle).collect::<Vec<_>>(),
+        );
+        debug_assert_eq!(kinematics.len(), layout.n_mech());
         let coupled_inertia = units.iter().any(|u| u.fp_mass > 0.0);
         let algebraic_networks = AlgebraicNetwork::components(&conductors);
         Ok(Model {
             vehicle: vehicle.clone(),
             axles,
             units,
+            kinematics,
             conductors,
             body_mass,
             pitch_inertia: vehicle.body.pitch_inertia_kg_m2,
@@ -575,13 +587,11 @@ impl Model {
         }
         let nm = lay.n_mech();
         let nq = lay.n_coords();
-        let (z, th) = (x[StateLayout::Z], x[StateLayout::THETA]);
-        let (vz, vth) = (x[nq], x[nq + 1]);
+        let kin = &self.kinematics;
         // Kinematics and gas.
-        for (ai, a) in self.axles.iter().enumerate() {
-            let u = a.unit;
-            ws.stroke[u] = x[lay.z_u(ai)] - z - a.lever * th;
-            ws.stroke_rate[u] = x[nq + lay.z_u(ai)] - vz - a.lever * vth;
+        for u in 0..self.units.len() {
+            ws.stroke[u] = dot(&kin.stroke[u], x);
+            ws.stroke_rate[u] = dot(&kin.stroke[u], &x[nq..]);
         }
         for (ui, up) in self.units.iter().enumerate() {
             let mut dv = up.area * ws.stroke[ui];
@@ -616,9 +626,9 @@ impl Model {
         }
         // Tyres.
         for (ai, a) in self.axles.iter().enumerate() {
-            let raw = a.k_t * (zr[ai] - x[lay.z_u(ai)])
+            let raw = a.k_t * (zr[ai] - dot(&kin.tyre[ai], x))
                 + a.f_t0
-                + a.c_t * (zr_dot[ai] - x[nq + lay.z_u(ai)]);
+                + a.c_t * (zr_dot[ai] - dot(&kin.tyre[ai], &x[nq..]));
             ws.lifted_off[ai] = raw < 0.0;
             ws.tyre_force[ai] = raw.max(0.0);
         }
@@ -630,10 +640,8 @@ impl Model {
                 ws.valve_flow_rate[ui] = 0.0;
             }
             self.generalised_forces(ws);
-            ws.acc[0] /= self.body_mass;
-            ws.acc[1] /= self.pitch_inertia;
-            for (ai, a) in self.axles.iter().enumerate() {
-                ws.acc[2 + ai] /= a.m_u;
+            for (acc, m) in ws.acc.iter_mut().zip(&kin.inertia) {
+                *acc /= m;
             }
             for (k, &c) in lay.flow_states.iter().enumerate() {
                 ws.acc[nm + k] /= self.conductors[c].inertance;
@@ -672,14 +680,14 @@ impl Model {
     /// (inertia terms of massive floating pistons excluded), into `ws.acc`.
     fn generalised_forces(&self, ws: &mut Internals) {
         let nm = self.layout.n_mech();
-        ws.acc[0] = -self.body_mass * G;
-        ws.acc[1] = 0.0;
-        for (ai, a) in self.axles.iter().enumerate() {
-            let u = a.unit;
-            let f = self.units[u].area * ws.p1[u] + self.units[u].seal_friction(ws.stroke_rate[u]);
-            ws.acc[0] += f;
-            ws.acc[1] += a.lever * f;
-            ws.acc[2 + ai] = ws.tyre_force[ai] - f - a.m_u * G;
+        let kin = &self.kinematics;
+        kin.set_gravity(&mut ws.acc[..nm]);
+        for t in 0..self.axles.len() {
+            kin.add_tyre_force(t, ws.tyre_force[t], &mut ws.acc);
+        }
+        for (u, up) in self.units.iter().enumerate() {
+            let f = up.area * ws.p1[u] + up.seal_friction(ws.stroke_rate[u]);
+            kin.add_strut_force(u, f, &mut ws.acc);
         }
         for (k, &c) in self.layout.flow_states.iter().enumerate() {
             let cd = &self.conductors[c];
@@ -700,24 +708,20 @@ impl Model {
         // W_m row u: derivative of the valve flow of unit u w.r.t. the accelerations.
         let w_row = |u: usize, k: usize| -> f64 {
             let up = &self.units[u];
-            let a = &self.axles[up.axle];
             if k < nm {
-                let t = match k {
-                    0 => -1.0,
-                    1 => -a.lever,
-                    _ if k == 2 + up.axle => 1.0,
-                    _ => 0.0,
-                };
+                let t = self.kinematics.stroke[u]
+                    .iter()
+                    .filter(|e| e.0 == k)
+                    .map(|e| e.1)
+                    .sum::<f64>();
                 up.area * t
             } else {
                 -self.incidence(u, lay.flow_states[k - nm])
             }
         };
         let mut mass = faer::Mat::<f64>::zeros(nv, nv);
-        mass[(0, 0)] = self.body_mass;
-        mass[(1, 1)] = self.pitch_inertia;
-        for (ai, a) in self.axles.iter().enumerate() {
-            mass[(2 + ai, 2 + ai)] = a.m_u;
+        for (k, m) in self.kinematics.inertia.iter().enumerate() {
+            mass[(k, k)] = *m;
         }
         for (k, &c) in lay.flow_states.iter().enumerate() {
             mass[(nm + k, nm + k)] = self.conductors[c].inertance;

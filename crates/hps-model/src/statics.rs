@@ -8,7 +8,8 @@
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 
-use crate::model::{Model, StateLayout};
+use crate::kinematics::{dot, Coordinate};
+use crate::model::Model;
 use crate::{G, P_ATM};
 
 /// What differs from the design point.
@@ -92,14 +93,12 @@ struct Residual {
 /// Scaled static residual at coordinates `q`; `None` outside the gas domain.
 fn residual(model: &Model, case: &StaticCase, q: &[f64]) -> Option<Residual> {
     let lay = &model.layout;
-    let (z, th) = (q[StateLayout::Z], q[StateLayout::THETA]);
-    let weight = (model.body_mass + case.extra_mass_kg) * G;
+    let kin = &model.kinematics;
+    let nm = lay.n_mech();
     let mut p1 = vec![0.0; model.units.len()];
     let mut strut = vec![0.0; model.units.len()];
     for (ui, up) in model.units.iter().enumerate() {
-        let a = &model.axles[up.axle];
-        let stroke = q[lay.z_u(up.axle)] - z - a.lever * th;
-        let mut dv = up.area * stroke;
+        let mut dv = up.area * dot(&kin.stroke[ui], q);
         for c in 0..model.conductors.len() {
             dv -= model.incidence(ui, c) * q[lay.volume(c)];
         }
@@ -111,22 +110,29 @@ fn residual(model: &Model, case: &StaticCase, q: &[f64]) -> Option<Residual> {
         .axles
         .iter()
         .enumerate()
-        .map(|(ai, a)| (a.k_t * (case.road_heights_m[ai] - q[lay.z_u(ai)]) + a.f_t0).max(0.0))
+        .map(|(ai, a)| {
+            (a.k_t * (case.road_heights_m[ai] - dot(&kin.tyre[ai], q)) + a.f_t0).max(0.0)
+        })
         .collect();
     let mut r = vec![0.0; lay.n_coords()];
-    r[0] = -weight;
-    r[1] = -(model.x_g - case.extra_mass_position_m) * case.extra_mass_kg * G;
-    for (ai, a) in model.axles.iter().enumerate() {
-        let f = strut[a.unit];
-        r[0] += f;
-        r[1] += a.lever * f;
-        r[lay.z_u(ai)] = tyre[ai] - f - a.m_u * G;
+    kin.set_gravity(&mut r[..nm]);
+    // The payload's weight at its position on the body.
+    for (k, c) in kin.body_point(model.x_g - case.extra_mass_position_m) {
+        r[k] -= c * case.extra_mass_kg * G;
     }
+    for (t, f) in tyre.iter().enumerate() {
+        kin.add_tyre_force(t, *f, &mut r);
+    }
+    for (u, f) in strut.iter().enumerate() {
+        kin.add_strut_force(u, *f, &mut r);
+    }
+    // Forces relative to the weight, moments to the weight times 5 m.
     let wscale = model.body_mass * G;
-    r[0] /= wscale;
-    r[1] /= wscale * 5.0;
-    for ai in 0..model.axles.len() {
-        r[lay.z_u(ai)] /= wscale;
+    for (k, c) in kin.coords.iter().enumerate() {
+        r[k] /= match c {
+            Coordinate::BodyPitch => wscale * 5.0,
+            Coordinate::BodyHeave | Coordinate::AxleHeave(_) => wscale,
+        };
     }
     for (c, cd) in model.conductors.iter().enumerate() {
         r[lay.volume(c)] = (p1[cd.from] - p1[cd.to]) / model.units[cd.from].p10;

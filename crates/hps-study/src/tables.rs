@@ -71,7 +71,8 @@ impl Default for BumpSettings {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Table2Axle {
     pub name: String,
-    /// Peak (total) tyre force, kN, and when, s.
+    /// Peak (total) tyre force, kN, and when, s: the largest sample
+    /// refined by a parabola through its neighbours ([`refined_peak`]).
     pub peak_kn: f64,
     pub peak_time_s: f64,
     /// The paper's value, kN (when the vehicle has the paper's three axles
@@ -150,9 +151,10 @@ pub fn bump_peaks(
         axles: model
             .axles
             .iter()
-            .zip(&run.summary.peak_tyre_force)
+            .zip(&run.histories.tyre_force)
             .enumerate()
-            .map(|(i, (a, &(f, t)))| {
+            .map(|(i, (a, history))| {
+                let (f, t) = refined_peak(&run.histories.time, history);
                 let paper_kn = paper.map(|c| PAPER_TABLE2_KN[i][c]);
                 Table2Axle {
                     name: a.name.clone(),
@@ -174,6 +176,31 @@ pub fn bump_peaks(
         status: format!("{:?}", run.status),
         warnings: run.warnings(model, &settings.sim),
     })
+}
+
+/// The peak of a sampled history: the largest sample, refined by the
+/// vertex of the parabola through it and its two neighbours (uniform
+/// samples). The vertex is a smooth function of the history where the
+/// largest sample is not (it jumps between samples as parameters change),
+/// so a calibration can differentiate it; for a peak of angular frequency
+/// ω sampled every Δt it is off by O((ωΔt)⁴) instead of the raw sample's
+/// O((ωΔt)²).
+pub fn refined_peak(time: &[f64], f: &[f64]) -> (f64, f64) {
+    let Some((k, &fk)) = f.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)) else {
+        return (f64::NAN, f64::NAN);
+    };
+    if k == 0 || k + 1 >= f.len() {
+        return (fk, time[k]);
+    }
+    let (y0, y1, y2) = (f[k - 1], fk, f[k + 1]);
+    let curvature = y0 - 2.0 * y1 + y2;
+    if curvature >= 0.0 {
+        return (fk, time[k]);
+    }
+    // Vertex offset in samples, within ±1/2 since y1 is the largest.
+    let p = 0.5 * (y0 - y2) / curvature;
+    let dt = time[k + 1] - time[k];
+    (y1 - 0.25 * (y0 - y2) * p, time[k] + p * dt)
 }
 
 /// Table 2 for `designs` of `base` (designs in parallel).
@@ -393,4 +420,33 @@ pub fn paper_table3(design: &Design, speed_kmh: f64) -> Option<f64> {
         .iter()
         .position(|v| (v - speed_kmh).abs() < 1e-6)?;
     Some(PAPER_TABLE3_PERCENT[c][s])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::refined_peak;
+
+    /// A 10 Hz cosine peak sampled every 5 ms (ωΔt = 0.31), its phase
+    /// swept across one sample interval: the parabolic vertex is within
+    /// (ωΔt)⁴/30 of the true peak 1 and within Δt/10 of its time, where the
+    /// largest sample misses by up to (ωΔt)²/8 = 1.2e-2 (Taylor series of
+    /// cos: the vertex error's leading term is O((ωΔt)⁴)).
+    #[test]
+    fn the_parabolic_vertex_finds_a_peak_between_samples() {
+        let (w, dt) = (2.0 * std::f64::consts::PI * 10.0, 0.005);
+        let wdt = w * dt;
+        let t: Vec<f64> = (0..20).map(|k| k as f64 * dt).collect();
+        let (mut worst_raw, mut worst) = (0.0f64, 0.0f64);
+        for j in 0..20 {
+            let t0 = 0.04 + dt * j as f64 / 20.0;
+            let f: Vec<f64> = t.iter().map(|&x| (w * (x - t0)).cos()).collect();
+            let raw = f.iter().copied().fold(f64::MIN, f64::max);
+            let (p, tp) = refined_peak(&t, &f);
+            worst_raw = worst_raw.max(1.0 - raw);
+            worst = worst.max((1.0 - p).abs());
+            assert!((tp - t0).abs() < dt / 10.0, "{tp} vs {t0}");
+        }
+        assert!(worst < wdt.powi(4) / 30.0, "{worst}");
+        assert!(worst_raw > 0.9 * wdt * wdt / 8.0, "{worst_raw}");
+    }
 }
