@@ -115,7 +115,8 @@ pub struct ConductorParams {
 ///   y(unsteady conductors × weighting terms)]`.
 #[derive(Clone, Debug)]
 pub struct StateLayout {
-    pub n_axles: usize,
+    /// Number of mechanical coordinates (the kinematics' coordinates).
+    pub n_mech: usize,
     pub n_conductors: usize,
     /// Conductors whose flow is a state, in conductor order.
     pub flow_states: Vec<usize>,
@@ -127,9 +128,9 @@ pub struct StateLayout {
 }
 
 impl StateLayout {
-    /// Number of mechanical coordinates (z, θ, z_u…).
+    /// Number of mechanical coordinates (z, θ, z_u… for the half vehicle).
     pub fn n_mech(&self) -> usize {
-        2 + self.n_axles
+        self.n_mech
     }
     /// Number of coordinates (mechanical plus conductor volumes).
     pub fn n_coords(&self) -> usize {
@@ -160,6 +161,8 @@ impl StateLayout {
     pub fn is_empty(&self) -> bool {
         false
     }
+    /// Body heave and pitch, and axle `axle`'s heave, in the half vehicle's
+    /// coordinates ([`crate::Kinematics::half_vehicle`]).
     pub const Z: usize = 0;
     pub const THETA: usize = 1;
     pub fn z_u(&self, axle: usize) -> usize {
@@ -468,8 +471,15 @@ impl Model {
                 law,
             });
         }
+        let kinematics = Kinematics::half_vehicle(
+            body_mass,
+            vehicle.body.pitch_inertia_kg_m2,
+            &axles.iter().map(|a| a.m_u).collect::<Vec<_>>(),
+            &axles.iter().map(|a| a.lever).collect::<Vec<_>>(),
+            &units.iter().map(|u| u.axle).collect::<Vec<_>>(),
+        );
         let layout = StateLayout {
-            n_axles: axles.len(),
+            n_mech: kinematics.len(),
             n_conductors: conductors.len(),
             flow_states: (0..conductors.len())
                 .filter(|&c| conductors[c].flow_state)
@@ -479,14 +489,6 @@ impl Model {
                 .collect(),
             n_terms: crate::womersley::WEIGHTING_TERMS.len(),
         };
-        let kinematics = Kinematics::half_vehicle(
-            body_mass,
-            vehicle.body.pitch_inertia_kg_m2,
-            &axles.iter().map(|a| a.m_u).collect::<Vec<_>>(),
-            &axles.iter().map(|a| a.lever).collect::<Vec<_>>(),
-            &units.iter().map(|u| u.axle).collect::<Vec<_>>(),
-        );
-        debug_assert_eq!(kinematics.len(), layout.n_mech());
         let coupled_inertia = units.iter().any(|u| u.fp_mass > 0.0);
         let algebraic_networks = AlgebraicNetwork::components(&conductors);
         Ok(Model {
