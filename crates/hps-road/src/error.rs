@@ -24,6 +24,14 @@ pub enum RoadError {
         /// Its unit.
         unit: &'static str,
     },
+    /// A coherence outside [0, 1], or a coherence table that is not one.
+    #[error("coherence {field}: {message}")]
+    Coherence {
+        /// What is wrong where, e.g. `row 3`.
+        field: String,
+        /// The value and what was expected.
+        message: String,
+    },
     /// An ISO 8608 class other than A–E.
     #[error("road class {value:?} is invalid: expected one of A, B, C, D, E (ISO 8608)")]
     UnknownRoadClass {

@@ -8,6 +8,8 @@
 //!   and evaluated by cubic Hermite interpolation;
 //! - [`MeasuredRoad`]: `distance_m,height_m` points parsed from CSV text,
 //!   monotone-cubic interpolated;
+//! - [`TwoTrackRoad`]: left and right tracks of an ISO 8608 road with a
+//!   [`Coherence`] (isotropic, one, or a table; MODEL.md §6);
 //! - [`RampIn`]: any profile faded in over a distance;
 //! - [`Flat`].
 //!
@@ -21,6 +23,7 @@
 
 mod axle;
 mod bump;
+mod coherence;
 mod error;
 mod hermite;
 mod iso8608;
@@ -28,15 +31,18 @@ mod measured;
 mod ramp;
 mod random;
 mod speed;
+mod two_track;
 
 pub use axle::{AxleInputs, RoadInput};
 pub use bump::SpeedBump;
+pub use coherence::Coherence;
 pub use error::{CsvError, RoadError};
 pub use iso8608::{Band, RoadClass, N0};
 pub use measured::MeasuredRoad;
 pub use ramp::RampIn;
 pub use random::{Component, RandomRoad, RandomRoadSpec, DEFAULT_LENGTH};
 pub use speed::Speed;
+pub use two_track::TwoTrackRoad;
 
 /// A road height profile along the travelled distance.
 ///

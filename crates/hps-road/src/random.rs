@@ -133,15 +133,26 @@ impl RandomRoad {
         let components: Vec<Component> = (k_lo..=k_hi)
             .map(|k| {
                 let n = (k as f64 + 0.5) * dn;
-                let u = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
                 Component {
                     wavenumber: n,
                     amplitude: (2.0 * spec.class.spatial_psd(n) * dn).sqrt(),
-                    phase: 2.0 * PI * u,
+                    phase: uniform_phase(&mut rng),
                 }
             })
             .collect();
+        Self::from_components(spec, components, k_lo)
+    }
 
+    /// The road of `spec`'s length with the given cosines, the first at bin
+    /// `k_lo` (`n = (k_lo + ½)/D`) and one per bin from there (the other
+    /// tracks of [`crate::TwoTrackRoad`] are built so).
+    pub(crate) fn from_components(
+        spec: &RandomRoadSpec,
+        components: Vec<Component>,
+        k_lo: usize,
+    ) -> Result<Self, RoadError> {
+        let d = spec.length;
+        let k_hi = k_lo + components.len().saturating_sub(1);
         // Grid from the Hermite bound h⁴/384 · max|z⁗| ≤ ACCURACY · rms(z).
         let (mut ms0, mut ms4) = (0.0, 0.0);
         for c in &components {
@@ -225,6 +236,12 @@ impl RandomRoad {
             })
             .sum()
     }
+}
+
+/// A phase uniform on `[0, 2π)`: `2π (u64 >> 11) 2⁻⁵³`.
+pub(crate) fn uniform_phase(rng: &mut ChaCha20Rng) -> f64 {
+    let u = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+    2.0 * PI * u
 }
 
 /// `[z, dz/dx]` at `x_m = m D/N`, `m = 0 … N`, for components starting at bin
