@@ -21,7 +21,7 @@ pub use modal::{modes, Mode, ModeKind};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 use hps_lti::{LtiError, Signal, StateSpace};
-use hps_model::Model;
+use hps_model::{Coordinate, Model};
 
 /// How each damper valve's law, and each conductor's quasi-steady friction
 /// law, is replaced by a linear resistance.
@@ -306,6 +306,14 @@ pub fn second_order(
             }
             forcing_k[(i, t)] += a.k_t * ci;
             forcing_c[(i, t)] += a.c_t * ci;
+        }
+    }
+    // Anti-roll bars: K += k rowᵀ row.
+    for (row, k) in &kin.springs {
+        for &(i, ci) in row {
+            for &(j, cj) in row {
+                stiffness[(i, j)] += k * ci * cj;
+            }
         }
     }
     for (c, cd) in model.conductors.iter().enumerate() {
@@ -829,17 +837,71 @@ pub struct Jacobians {
 /// Names and units of the states, in [`StateLayout`] order.
 pub fn state_signals(model: &Model, shifted: &[bool]) -> Vec<Signal> {
     let lay = &model.layout;
-    let mut s = vec![
-        Signal::new("z", "m", "body heave at the CG (up positive)"),
-        Signal::new("theta", "rad", "body pitch (nose up positive)"),
-    ];
-    for a in &model.axles {
-        s.push(Signal::new(
-            format!("z_u_{}", a.name),
-            "m",
-            format!("unsprung displacement of axle {}", a.name),
-        ));
-    }
+    let names = |a: usize| model.vehicle.axles[a].name.clone();
+    // (position signal, velocity signal) of each mechanical coordinate.
+    let coords: Vec<(Signal, Signal)> = model
+        .kinematics
+        .coords
+        .iter()
+        .map(|c| match c {
+            Coordinate::BodyHeave => (
+                Signal::new("z", "m", "body heave at the CG (up positive)"),
+                Signal::new("v_z", "m/s", "body heave velocity"),
+            ),
+            Coordinate::BodyPitch => (
+                Signal::new("theta", "rad", "body pitch (nose up positive)"),
+                Signal::new("v_theta", "rad/s", "body pitch rate"),
+            ),
+            Coordinate::BodyRoll => (
+                Signal::new(
+                    "phi",
+                    "rad",
+                    "body roll about the sprung CG (left side up positive)",
+                ),
+                Signal::new("v_phi", "rad/s", "body roll rate"),
+            ),
+            Coordinate::AxleHeave(a) => (
+                Signal::new(
+                    format!("z_u_{}", names(*a)),
+                    "m",
+                    format!("unsprung displacement of axle {}", names(*a)),
+                ),
+                Signal::new(
+                    format!("v_u_{}", names(*a)),
+                    "m/s",
+                    format!("unsprung velocity of axle {}", names(*a)),
+                ),
+            ),
+            Coordinate::AxleRoll(a) => (
+                Signal::new(
+                    format!("phi_{}", names(*a)),
+                    "rad",
+                    format!("roll of axle {} (left side up positive)", names(*a)),
+                ),
+                Signal::new(
+                    format!("v_phi_{}", names(*a)),
+                    "rad/s",
+                    format!("roll rate of axle {}", names(*a)),
+                ),
+            ),
+            Coordinate::WheelHeave { axle, left } => {
+                let st = format!("{}{}", names(*axle), if *left { 'L' } else { 'R' });
+                (
+                    Signal::new(
+                        format!("z_u_{st}"),
+                        "m",
+                        format!("unsprung displacement of wheel {st}"),
+                    ),
+                    Signal::new(
+                        format!("v_u_{st}"),
+                        "m/s",
+                        format!("unsprung velocity of wheel {st}"),
+                    ),
+                )
+            }
+        })
+        .collect();
+    let mut s: Vec<Signal> = coords.iter().map(|c| c.0.clone()).collect();
     for c in &model.conductors {
         s.push(Signal::new(
             format!("V_c_{}", c.name),
@@ -850,15 +912,7 @@ pub fn state_signals(model: &Model, shifted: &[bool]) -> Vec<Signal> {
             ),
         ));
     }
-    s.push(Signal::new("v_z", "m/s", "body heave velocity"));
-    s.push(Signal::new("v_theta", "rad/s", "body pitch rate"));
-    for a in &model.axles {
-        s.push(Signal::new(
-            format!("v_u_{}", a.name),
-            "m/s",
-            format!("unsprung velocity of axle {}", a.name),
-        ));
-    }
+    s.extend(coords.into_iter().map(|c| c.1));
     for &c in &lay.flow_states {
         let cd = &model.conductors[c];
         s.push(Signal::new(

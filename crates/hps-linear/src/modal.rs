@@ -23,6 +23,12 @@ pub enum ModeKind {
     GroupAntiPhase(String),
     /// Oil moving through a conductor (a real, first-order mode), by name.
     Conductor(String),
+    /// Body roll (full vehicle).
+    Roll,
+    /// One solid axle rolling (axle tramp), by axle name.
+    Tramp(String),
+    /// Two solid axles rolling against each other (warp).
+    Warp,
 }
 
 impl ModeKind {
@@ -34,6 +40,9 @@ impl ModeKind {
             ModeKind::GroupInPhase(g) => format!("{g} in-phase hop"),
             ModeKind::GroupAntiPhase(g) => format!("{g} anti-phase hop"),
             ModeKind::Conductor(c) => format!("conductor {c}"),
+            ModeKind::Roll => "roll".into(),
+            ModeKind::Tramp(a) => format!("tramp {a}"),
+            ModeKind::Warp => "warp".into(),
         }
     }
 }
@@ -108,12 +117,30 @@ fn classify(model: &Model, share: &[f64], phi: impl Fn(usize) -> c64) -> ModeKin
     if k >= lay.n_mech() {
         return ModeKind::Conductor(model.conductors[k - lay.n_mech()].name.clone());
     }
-    let axle = match model.kinematics.coords[k] {
+    let kin = &model.kinematics;
+    let axle = match kin.coords[k] {
         Coordinate::BodyHeave => return ModeKind::BodyBounce,
         Coordinate::BodyPitch => return ModeKind::Pitch,
+        Coordinate::BodyRoll => return ModeKind::Roll,
+        Coordinate::AxleRoll(a) => {
+            // Another axle rolling against it with a comparable share: warp.
+            let partner = (0..kin.len())
+                .filter(|&i| i != k && matches!(kin.coords[i], Coordinate::AxleRoll(_)))
+                .max_by(|&i, &j| share[i].total_cmp(&share[j]));
+            if let Some(p) = partner {
+                if share[p] >= 0.25 * share[k] && (phi(k) * phi(p).conj()).re < 0.0 {
+                    return ModeKind::Warp;
+                }
+            }
+            return ModeKind::Tramp(model.vehicle.axles[a].name.clone());
+        }
+        Coordinate::WheelHeave { axle, left } => {
+            let side = if left { 'L' } else { 'R' };
+            return ModeKind::Hop(format!("{}{side}", model.vehicle.axles[axle].name));
+        }
         Coordinate::AxleHeave(a) => a,
     };
-    let name = &model.axles[axle].name;
+    let name = &model.vehicle.axles[axle].name;
     for g in &model.vehicle.groups {
         if !g.axles.contains(name) {
             continue;

@@ -141,6 +141,28 @@ fn jacobian_matches_central_differences_with_every_option_on() {
     check_jacobian(&everything_on(paper()).unconnected());
 }
 
+/// The full vehicle (MODEL.md §6) with every option on: an independent
+/// front axle with an anti-roll bar (the couple on its two strokes), solid
+/// tandem axles, a bar on the rear one (body roll against axle roll), 53 %
+/// of each axle's load on the left (lateral CG offset), and §3's options.
+#[test]
+fn jacobian_matches_central_differences_for_the_full_vehicle_with_every_option_on() {
+    let mut v =
+        Vehicle::from_json_str(include_str!("../../../fixtures/saglam2016-full.json")).unwrap();
+    let f = &mut v.axles[0];
+    f.kind = Some(hps_model::vehicle::AxleKind::Independent);
+    f.unsprung_mass_kg = 350.0;
+    f.roll_inertia_kg_m2 = None;
+    f.anti_roll_bar_n_m_per_rad = Some(1.5e5);
+    v.axles[2].anti_roll_bar_n_m_per_rad = Some(3e5);
+    for a in &mut v.axles {
+        a.left_load_fraction = Some(0.53);
+    }
+    // Connected units need equal static pressures: with the offset, only
+    // same-side conductors (as in the fixture) keep them equal.
+    check_jacobian(&everything_on(v));
+}
+
 #[test]
 fn jacobian_matches_central_differences_for_a_tridem_with_two_conductors() {
     check_jacobian(&tridem());

@@ -20,8 +20,25 @@ pub enum Coordinate {
     BodyHeave,
     /// Body pitch θ, rad (nose up).
     BodyPitch,
-    /// Heave of the unsprung mass of axle `i` (one side in the half vehicle), m.
+    /// Heave of the unsprung mass of axle `i` (one side in the half
+    /// vehicle; a solid axle's centre in the full one), m.
     AxleHeave(usize),
+    /// Body roll φ, rad (positive raises the left side).
+    BodyRoll,
+    /// Roll of solid axle `i` about its centre, rad.
+    AxleRoll(usize),
+    /// Heave of the left (`left = true`) or right wheel of independent axle `axle`, m.
+    WheelHeave { axle: usize, left: bool },
+}
+
+impl Coordinate {
+    /// True for a rotation (rad), false for a translation (m).
+    pub fn is_rotation(&self) -> bool {
+        matches!(
+            self,
+            Coordinate::BodyPitch | Coordinate::BodyRoll | Coordinate::AxleRoll(_)
+        )
+    }
 }
 
 /// A sparse row: `(coordinate, coefficient)` pairs, in evaluation order.
@@ -41,6 +58,10 @@ pub struct Kinematics {
     /// Each tyre's wheel-side vertical displacement `w_t = Σ c q_k`, m; the
     /// tyre deflection is `z_r,t − w_t`. Tyre `t` is road input `t`.
     pub tyre: Vec<Row>,
+    /// Linear springs `(row, k)` on a coordinate combination `s = row · q`
+    /// (anti-roll bars, N m/rad): potential `½ k s²`, generalised force
+    /// `−k s rowᵀ`. Zero at the design point.
+    pub springs: Vec<(Row, f64)>,
 }
 
 /// `Σ c x[k]` over a row, accumulated from zero in the row's order.
@@ -83,6 +104,142 @@ impl Kinematics {
             vertical_mass,
             stroke,
             tyre,
+            springs: Vec::new(),
+        }
+    }
+
+    /// Both sides of the vehicle (MODEL.md §6): coordinates `[z, θ, φ]`, then
+    /// per axle its heave and roll (solid) or its left and right wheel heave
+    /// (independent). The body point above a unit at `(x, y)` moves by
+    /// `z + l θ + (y − y_G) φ` (roll about the sprung CG, `l = x_G − x`); a
+    /// solid axle's point at `y` by `z_a + y φ_a`. Stations are axle-major,
+    /// left then right: `unit_station[u] = 2 a + (0 left | 1 right)`, tyre
+    /// `t` at station `t`. An anti-roll bar is a torsion spring on
+    /// `φ − φ_a` (solid) or on `(δ_L − δ_R) / t_unit` (independent, the
+    /// equivalent couple on the two strokes).
+    pub fn full_vehicle(
+        vehicle: &crate::Vehicle,
+        body_mass: f64,
+        x_g: f64,
+        y_g: f64,
+        unit_station: &[usize],
+    ) -> Kinematics {
+        use crate::vehicle::AxleKind;
+        let mut coords = vec![
+            Coordinate::BodyHeave,
+            Coordinate::BodyPitch,
+            Coordinate::BodyRoll,
+        ];
+        let mut inertia = vec![
+            body_mass,
+            vehicle.body.pitch_inertia_kg_m2,
+            vehicle
+                .body
+                .roll_inertia_kg_m2
+                .expect("validated full layout"),
+        ];
+        let mut vertical_mass = vec![body_mass, 0.0, 0.0];
+        // Per station: the wheel-side row at lateral position y (unit or tyre).
+        let mut wheel_side: Vec<Box<dyn Fn(f64) -> Row>> = Vec::new();
+        let mut springs = Vec::new();
+        let mut arb_independent = Vec::new();
+        for (ai, a) in vehicle.axles.iter().enumerate() {
+            let k0 = coords.len();
+            match a.kind.unwrap_or_default() {
+                AxleKind::Solid => {
+                    coords.extend([Coordinate::AxleHeave(ai), Coordinate::AxleRoll(ai)]);
+                    inertia.extend([a.unsprung_mass_kg, a.roll_inertia_kg_m2.expect("validated")]);
+                    vertical_mass.extend([a.unsprung_mass_kg, 0.0]);
+                    for _ in 0..2 {
+                        wheel_side.push(Box::new(move |y| vec![(k0, 1.0), (k0 + 1, y)]));
+                    }
+                    if let Some(k) = a.anti_roll_bar_n_m_per_rad.filter(|k| *k > 0.0) {
+                        springs.push((vec![(2, 1.0), (k0 + 1, -1.0)], k));
+                    }
+                }
+                AxleKind::Independent => {
+                    coords.extend([
+                        Coordinate::WheelHeave {
+                            axle: ai,
+                            left: true,
+                        },
+                        Coordinate::WheelHeave {
+                            axle: ai,
+                            left: false,
+                        },
+                    ]);
+                    inertia.extend([a.unsprung_mass_kg; 2]);
+                    vertical_mass.extend([a.unsprung_mass_kg; 2]);
+                    wheel_side.push(Box::new(move |_| vec![(k0, 1.0)]));
+                    wheel_side.push(Box::new(move |_| vec![(k0 + 1, 1.0)]));
+                    if let Some(k) = a.anti_roll_bar_n_m_per_rad.filter(|k| *k > 0.0) {
+                        arb_independent.push((ai, k));
+                    }
+                }
+            }
+        }
+        let side_y = |st: usize, track: f64| {
+            if st % 2 == 0 {
+                0.5 * track
+            } else {
+                -0.5 * track
+            }
+        };
+        let stroke: Vec<Row> = unit_station
+            .iter()
+            .map(|&st| {
+                let a = &vehicle.axles[st / 2];
+                let y = side_y(st, a.unit_track_m.expect("validated"));
+                let mut row = wheel_side[st](y);
+                row.extend([(0, -1.0), (1, -(x_g - a.position_m)), (2, -(y - y_g))]);
+                row
+            })
+            .collect();
+        let tyre: Vec<Row> = (0..wheel_side.len())
+            .map(|st| {
+                wheel_side[st](side_y(
+                    st,
+                    vehicle.axles[st / 2].tyre_track_m.expect("validated"),
+                ))
+            })
+            .collect();
+        for (ai, k) in arb_independent {
+            let t = vehicle.axles[ai].unit_track_m.expect("validated");
+            let unit_at = |st: usize| {
+                unit_station
+                    .iter()
+                    .position(|&s| s == st)
+                    .expect("one unit per station")
+            };
+            let mut row: Row = stroke[unit_at(2 * ai)]
+                .iter()
+                .map(|&(j, c)| (j, c / t))
+                .collect();
+            row.extend(
+                stroke[unit_at(2 * ai + 1)]
+                    .iter()
+                    .map(|&(j, c)| (j, -c / t)),
+            );
+            springs.push((row, k));
+        }
+        Kinematics {
+            coords,
+            inertia,
+            vertical_mass,
+            stroke,
+            tyre,
+            springs,
+        }
+    }
+
+    /// Adds the springs' generalised forces at coordinates `q` to `gen`.
+    #[inline]
+    pub fn add_spring_forces(&self, q: &[f64], gen: &mut [f64]) {
+        for (row, k) in &self.springs {
+            let s = dot(row, q);
+            for &(j, c) in row {
+                gen[j] -= k * s * c;
+            }
         }
     }
 
@@ -110,7 +267,7 @@ impl Kinematics {
             match c {
                 Coordinate::BodyHeave => row.push((k, 1.0)),
                 Coordinate::BodyPitch => row.push((k, lever)),
-                Coordinate::AxleHeave(_) => {}
+                _ => {}
             }
         }
         row

@@ -208,6 +208,8 @@ pub struct Model {
     pub pitch_inertia: f64,
     /// Centre of gravity behind the front axle, m.
     pub x_g: f64,
+    /// Lateral CG position, m left of the centre line (0 in the half vehicle).
+    pub y_g: f64,
     /// Oil density, kg/m³, and viscosity, Pa s.
     pub rho: f64,
     pub mu: f64,
@@ -357,6 +359,135 @@ impl NetworkScratch {
     }
 }
 
+/// The design point's geometry and loads: the wheel stations (one per axle
+/// in the half vehicle; left and right of each axle in the full one), each
+/// unit's station and static strut force, the sprung mass and CG from
+/// force and moment balance (MODEL.md §3.7, §6), and the kinematics.
+struct DesignPoint {
+    stations: Vec<AxleParams>,
+    unit_station: Vec<usize>,
+    strut0: Vec<f64>,
+    body_mass: f64,
+    x_g: f64,
+    y_g: f64,
+    kinematics: Kinematics,
+}
+
+fn design_point(vehicle: &Vehicle) -> DesignPoint {
+    use crate::vehicle::{AxleKind, Layout, Side};
+    let full = vehicle.layout == Layout::Full;
+    let sides: Vec<Option<Side>> = if full {
+        vec![Some(Side::Left), Some(Side::Right)]
+    } else {
+        vec![None]
+    };
+    let ns = sides.len();
+    let station_of = |axle: usize, side: Option<Side>| {
+        axle * ns
+            + sides
+                .iter()
+                .position(|s| *s == side)
+                .expect("validated side")
+    };
+    let unit_station: Vec<usize> = vehicle
+        .units
+        .iter()
+        .map(|u| station_of(vehicle.axle_index(&u.axle).expect("validated"), u.side))
+        .collect();
+    let mut unit_of_station = vec![0; vehicle.axles.len() * ns];
+    for (u, &st) in unit_station.iter().enumerate() {
+        unit_of_station[st] = u;
+    }
+    // Per station: static tyre force, strut force, the unsprung mass it
+    // carries, the lateral positions of its tyre and unit.
+    let mut tyre0 = Vec::new();
+    let mut strut_st = Vec::new();
+    let mut m_st = Vec::new();
+    let mut y_unit = Vec::new();
+    for a in &vehicle.axles {
+        if !full {
+            tyre0.push(a.static_load_kg * G);
+            strut_st.push((a.static_load_kg - a.unsprung_mass_kg) * G);
+            m_st.push(a.unsprung_mass_kg);
+            y_unit.push(0.0);
+            continue;
+        }
+        let fl = a.left_load_fraction.unwrap_or(0.5);
+        let (tl, tr) = (fl * a.static_load_kg * G, (1.0 - fl) * a.static_load_kg * G);
+        let (yt, yu) = (
+            0.5 * a.tyre_track_m.expect("validated"),
+            0.5 * a.unit_track_m.expect("validated"),
+        );
+        match a.kind.unwrap_or_default() {
+            AxleKind::Independent => {
+                let w = a.unsprung_mass_kg * G;
+                strut_st.extend([tl - w, tr - w]);
+                m_st.extend([a.unsprung_mass_kg; 2]);
+            }
+            AxleKind::Solid => {
+                // Heave and roll balance of the beam: F_sL + F_sR = F_tL + F_tR − m g,
+                // y_u (F_sL − F_sR) = y_t (F_tL − F_tR).
+                let sum = tl + tr - a.unsprung_mass_kg * G;
+                let diff = yt / yu * (tl - tr);
+                strut_st.extend([0.5 * (sum + diff), 0.5 * (sum - diff)]);
+                m_st.extend([0.5 * a.unsprung_mass_kg; 2]);
+            }
+        }
+        tyre0.extend([tl, tr]);
+        y_unit.extend([yu, -yu]);
+    }
+    let total: f64 = strut_st.iter().sum();
+    let body_mass = total / G;
+    let x_of = |st: usize| vehicle.axles[st / ns].position_m;
+    let x_g = (0..strut_st.len())
+        .map(|st| x_of(st) * strut_st[st])
+        .sum::<f64>()
+        / total;
+    let y_g = (0..strut_st.len())
+        .map(|st| y_unit[st] * strut_st[st])
+        .sum::<f64>()
+        / total;
+    let stations: Vec<AxleParams> = (0..strut_st.len())
+        .map(|st| {
+            let a = &vehicle.axles[st / ns];
+            AxleParams {
+                name: match sides[st % ns] {
+                    None => a.name.clone(),
+                    Some(s) => format!("{}{}", a.name, s.letter()),
+                },
+                x: a.position_m,
+                lever: x_g - a.position_m,
+                m_u: m_st[st],
+                k_t: a.tyre.stiffness_n_per_m,
+                c_t: a.tyre.damping_n_s_per_m,
+                f_t0: tyre0[st],
+                unit: unit_of_station[st],
+            }
+        })
+        .collect();
+    let kinematics = if full {
+        Kinematics::full_vehicle(vehicle, body_mass, x_g, y_g, &unit_station)
+    } else {
+        Kinematics::half_vehicle(
+            body_mass,
+            vehicle.body.pitch_inertia_kg_m2,
+            &stations.iter().map(|a| a.m_u).collect::<Vec<_>>(),
+            &stations.iter().map(|a| a.lever).collect::<Vec<_>>(),
+            &unit_station,
+        )
+    };
+    let strut0 = unit_station.iter().map(|&st| strut_st[st]).collect();
+    DesignPoint {
+        stations,
+        unit_station,
+        strut0,
+        body_mass,
+        x_g,
+        y_g,
+        kinematics,
+    }
+}
+
 impl Model {
     /// Compiles a validated vehicle at its design point (MODEL.md §3.7): the
     /// CG from moment balance, static pressures from the strut loads, and a
@@ -365,60 +496,21 @@ impl Model {
         vehicle.validate()?;
         let rho = vehicle.oil.density_kg_per_m3;
         let mu = vehicle.oil.viscosity_pa_s;
-        let unit_of_axle: Vec<usize> = (0..vehicle.axles.len())
-            .map(|ai| {
-                vehicle
-                    .units
-                    .iter()
-                    .position(|u| u.axle == vehicle.axles[ai].name)
-                    .expect("validated")
-            })
-            .collect();
-        let strut0: Vec<f64> = vehicle
-            .axles
-            .iter()
-            .map(|a| (a.static_load_kg - a.unsprung_mass_kg) * G)
-            .collect();
-        let total_strut: f64 = strut0.iter().sum();
-        let x_g = vehicle
-            .axles
-            .iter()
-            .zip(&strut0)
-            .map(|(a, f)| a.position_m * f)
-            .sum::<f64>()
-            / total_strut;
-        let body_mass = vehicle
-            .axles
-            .iter()
-            .map(|a| a.static_load_kg - a.unsprung_mass_kg)
-            .sum::<f64>();
-        let axles: Vec<AxleParams> = vehicle
-            .axles
-            .iter()
-            .enumerate()
-            .map(|(i, a)| AxleParams {
-                name: a.name.clone(),
-                x: a.position_m,
-                lever: x_g - a.position_m,
-                m_u: a.unsprung_mass_kg,
-                k_t: a.tyre.stiffness_n_per_m,
-                c_t: a.tyre.damping_n_s_per_m,
-                f_t0: a.static_load_kg * G,
-                unit: unit_of_axle[i],
-            })
-            .collect();
+        let dp = design_point(vehicle);
+        let (x_g, body_mass) = (dp.x_g, dp.body_mass);
+        let axles = dp.stations;
         let units: Vec<UnitParams> = vehicle
             .units
             .iter()
-            .map(|u| {
-                let ai = vehicle.axle_index(&u.axle).expect("validated");
-                let f0 = strut0[ai];
+            .enumerate()
+            .map(|(ui, u)| {
+                let f0 = dp.strut0[ui];
                 let area = u.piston_area_m2;
                 let p10 = f0 / area;
                 let fp_mass = u.floating_piston.mass_kg;
                 UnitParams {
                     name: u.name.clone(),
-                    axle: ai,
+                    axle: dp.unit_station[ui],
                     area,
                     v30: u.gas_volume_m3,
                     // (4) at rest: the gas also carries the floating piston's weight.
@@ -471,13 +563,7 @@ impl Model {
                 law,
             });
         }
-        let kinematics = Kinematics::half_vehicle(
-            body_mass,
-            vehicle.body.pitch_inertia_kg_m2,
-            &axles.iter().map(|a| a.m_u).collect::<Vec<_>>(),
-            &axles.iter().map(|a| a.lever).collect::<Vec<_>>(),
-            &units.iter().map(|u| u.axle).collect::<Vec<_>>(),
-        );
+        let kinematics = dp.kinematics;
         let layout = StateLayout {
             n_mech: kinematics.len(),
             n_conductors: conductors.len(),
@@ -500,12 +586,34 @@ impl Model {
             body_mass,
             pitch_inertia: vehicle.body.pitch_inertia_kg_m2,
             x_g,
+            y_g: dp.y_g,
             rho,
             mu,
             layout,
             coupled_inertia,
             algebraic_networks,
         })
+    }
+
+    /// The wheel stations (tyres, road inputs, `self.axles`) of a group's
+    /// names: in the half vehicle the axles themselves; in the full one an
+    /// axle name means both its wheels and a station name (`ML`) one wheel.
+    /// Unknown names are left out (groups are validated against the file).
+    pub fn group_stations(&self, names: &[String]) -> Vec<usize> {
+        let full = self.vehicle.layout == crate::vehicle::Layout::Full;
+        names
+            .iter()
+            .flat_map(|n| match self.vehicle.axle_index(n) {
+                Some(a) if full => vec![2 * a, 2 * a + 1],
+                Some(a) => vec![a],
+                None => self
+                    .axles
+                    .iter()
+                    .position(|s| &s.name == n)
+                    .into_iter()
+                    .collect(),
+            })
+            .collect()
     }
 
     pub fn n_states(&self) -> usize {
@@ -636,12 +744,12 @@ impl Model {
         }
         // Generalised accelerations.
         if self.coupled_inertia {
-            self.coupled_accelerations(ws)?;
+            self.coupled_accelerations(x, ws)?;
         } else {
             for ui in 0..self.units.len() {
                 ws.valve_flow_rate[ui] = 0.0;
             }
-            self.generalised_forces(ws);
+            self.generalised_forces(x, ws);
             for (acc, m) in ws.acc.iter_mut().zip(&kin.inertia) {
                 *acc /= m;
             }
@@ -680,7 +788,7 @@ impl Model {
 
     /// Generalised forces on `[z, θ, z_u…, flow states…]` from the current P1
     /// (inertia terms of massive floating pistons excluded), into `ws.acc`.
-    fn generalised_forces(&self, ws: &mut Internals) {
+    fn generalised_forces(&self, x: &[f64], ws: &mut Internals) {
         let nm = self.layout.n_mech();
         let kin = &self.kinematics;
         kin.set_gravity(&mut ws.acc[..nm]);
@@ -691,6 +799,7 @@ impl Model {
             let f = up.area * ws.p1[u] + up.seal_friction(ws.stroke_rate[u]);
             kin.add_strut_force(u, f, &mut ws.acc);
         }
+        kin.add_spring_forces(x, &mut ws.acc);
         for (k, &c) in self.layout.flow_states.iter().enumerate() {
             let cd = &self.conductors[c];
             ws.acc[nm + k] = ws.p1[cd.from]
@@ -702,11 +811,11 @@ impl Model {
 
     /// Mass-matrix form when floating pistons have mass (MODEL.md §3.3): P1
     /// depends on the valve-flow rate, hence on the accelerations.
-    fn coupled_accelerations(&self, ws: &mut Internals) -> Result<(), ModelError> {
+    fn coupled_accelerations(&self, x: &[f64], ws: &mut Internals) -> Result<(), ModelError> {
         let lay = &self.layout;
         let nm = lay.n_mech();
         let nv = lay.n_velocities();
-        self.generalised_forces(ws);
+        self.generalised_forces(x, ws);
         // W_m row u: derivative of the valve flow of unit u w.r.t. the accelerations.
         let w_row = |u: usize, k: usize| -> f64 {
             let up = &self.units[u];

@@ -8,7 +8,7 @@
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 
-use crate::kinematics::{dot, Coordinate};
+use crate::kinematics::dot;
 use crate::model::Model;
 use crate::{G, P_ATM};
 
@@ -126,12 +126,14 @@ fn residual(model: &Model, case: &StaticCase, q: &[f64]) -> Option<Residual> {
     for (u, f) in strut.iter().enumerate() {
         kin.add_strut_force(u, *f, &mut r);
     }
+    kin.add_spring_forces(q, &mut r);
     // Forces relative to the weight, moments to the weight times 5 m.
     let wscale = model.body_mass * G;
     for (k, c) in kin.coords.iter().enumerate() {
-        r[k] /= match c {
-            Coordinate::BodyPitch => wscale * 5.0,
-            Coordinate::BodyHeave | Coordinate::AxleHeave(_) => wscale,
+        r[k] /= if c.is_rotation() {
+            wscale * 5.0
+        } else {
+            wscale
         };
     }
     for (c, cd) in model.conductors.iter().enumerate() {

@@ -18,6 +18,10 @@ pub struct Vehicle {
     /// Free text.
     #[serde(default)]
     pub description: String,
+    /// `"half"` (default: one side in the pitch plane, the paper) or
+    /// `"full"` (both sides, roll, MODEL.md §6).
+    #[serde(default, skip_serializing_if = "Layout::is_half")]
+    pub layout: Layout,
     pub body: Body,
     /// Axles, front first. At least two.
     pub axles: Vec<Axle>,
@@ -44,6 +48,63 @@ pub struct Vehicle {
 pub struct Body {
     /// Pitch moment of inertia of the sprung body about its centre of gravity, kg m².
     pub pitch_inertia_kg_m2: f64,
+    /// Roll moment of inertia about the sprung body's centre of gravity,
+    /// kg m² (full layout only; required there).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roll_inertia_kg_m2: Option<f64>,
+}
+
+/// Which model a vehicle file describes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Layout {
+    /// One side in the pitch plane (MODEL.md §1–§3): loads and masses per side.
+    #[default]
+    Half,
+    /// Both sides with body roll (MODEL.md §6): loads and masses per axle.
+    Full,
+}
+
+impl Layout {
+    pub fn is_half(&self) -> bool {
+        *self == Layout::Half
+    }
+}
+
+/// How an axle carries its wheels (full layout).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AxleKind {
+    /// A beam with heave and roll: one mass for both wheels.
+    #[default]
+    Solid,
+    /// One unsprung mass per side.
+    Independent,
+}
+
+/// A side of the vehicle (full layout).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    Left,
+    Right,
+}
+
+impl Side {
+    /// +1 for left (y points left), −1 for right.
+    pub fn sign(self) -> f64 {
+        match self {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
+        }
+    }
+    /// `L` or `R`, appended to an axle's name to name a wheel station.
+    pub fn letter(self) -> char {
+        match self {
+            Side::Left => 'L',
+            Side::Right => 'R',
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -52,11 +113,34 @@ pub struct Axle {
     pub name: String,
     /// Distance behind the front axle, m (front axle at 0).
     pub position_m: f64,
-    /// Static tyre load at the design point, kg (per side).
+    /// Static tyre load at the design point, kg (half layout: per side;
+    /// full layout: both wheels of the axle).
     pub static_load_kg: f64,
-    /// Unsprung mass, kg.
+    /// Unsprung mass, kg (half layout: per side; full layout: the whole
+    /// solid axle, or each side of an independent one).
     pub unsprung_mass_kg: f64,
+    /// Tyre of each wheel station (duals: both tyres of the side together).
     pub tyre: Tyre,
+    /// Full layout: `solid` (default) or `independent`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<AxleKind>,
+    /// Full layout: lateral distance between the tyre (dual-centre) contact
+    /// points, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tyre_track_m: Option<f64>,
+    /// Full layout: lateral distance between the two HP units, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unit_track_m: Option<f64>,
+    /// Full layout, solid axle: roll inertia about its centre, kg m².
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roll_inertia_kg_m2: Option<f64>,
+    /// Full layout: anti-roll bar stiffness, N m/rad (0 or absent: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub anti_roll_bar_n_m_per_rad: Option<f64>,
+    /// Full layout: the left wheel's fraction of `static_load_kg` (default
+    /// 0.5; another value offsets the centre of gravity laterally).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub left_load_fraction: Option<f64>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -75,6 +159,9 @@ pub struct HpUnit {
     pub name: String,
     /// Name of the axle this unit carries (motion ratio 1, vertical).
     pub axle: String,
+    /// Full layout: the side of the axle (one unit per wheel station).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub side: Option<Side>,
     /// Main piston area, m² (the floating piston has the same area).
     pub piston_area_m2: f64,
     /// Static gas volume V30, m³.
@@ -347,12 +434,26 @@ pub mod limits {
     pub const ROAD_BAND: Limit =
         Limit::new("reference_road.band_cycles_per_m", 1e-3, 10.0, "cycles/m");
     pub const ROAD_SPEED: Limit = Limit::new("reference_road.speed_m_per_s", 0.5, 70.0, "m/s");
+    pub const ROLL_INERTIA: Limit = Limit::new("body.roll_inertia_kg_m2", 10.0, 1e7, "kg m^2");
+    pub const TYRE_TRACK: Limit = Limit::new("axles[].tyre_track_m", 0.1, 5.0, "m");
+    pub const UNIT_TRACK: Limit = Limit::new("axles[].unit_track_m", 0.1, 5.0, "m");
+    pub const AXLE_ROLL_INERTIA: Limit =
+        Limit::new("axles[].roll_inertia_kg_m2", 0.1, 1e5, "kg m^2");
+    pub const ANTI_ROLL_BAR: Limit =
+        Limit::new("axles[].anti_roll_bar_n_m_per_rad", 0.0, 1e8, "N m/rad");
+    pub const LEFT_LOAD_FRACTION: Limit = Limit::new("axles[].left_load_fraction", 0.05, 0.95, "");
 }
 
 /// Every vehicle-field limit, in file order.
-pub const LIMITS: [Limit; 26] = {
+pub const LIMITS: [Limit; 32] = {
     use limits::*;
     [
+        ROLL_INERTIA,
+        TYRE_TRACK,
+        UNIT_TRACK,
+        AXLE_ROLL_INERTIA,
+        ANTI_ROLL_BAR,
+        LEFT_LOAD_FRACTION,
         PITCH_INERTIA,
         POSITION,
         STATIC_LOAD,
@@ -456,10 +557,72 @@ impl Vehicle {
         self.units.iter().position(|u| u.name == name)
     }
 
+    /// The full layout's axle fields: required there, absent in a half-layout file.
+    fn validate_axle_layout(&self, i: usize, a: &Axle) -> Result<(), VehicleError> {
+        use limits as L;
+        let f = |s: &str| format!("axles[{i}].{s}");
+        let given = [
+            ("kind", a.kind.is_some()),
+            ("tyre_track_m", a.tyre_track_m.is_some()),
+            ("unit_track_m", a.unit_track_m.is_some()),
+            ("roll_inertia_kg_m2", a.roll_inertia_kg_m2.is_some()),
+            (
+                "anti_roll_bar_n_m_per_rad",
+                a.anti_roll_bar_n_m_per_rad.is_some(),
+            ),
+            ("left_load_fraction", a.left_load_fraction.is_some()),
+        ];
+        if self.layout == Layout::Half {
+            if let Some((name, _)) = given.iter().find(|g| g.1) {
+                return Err(bad(
+                    f(name),
+                    "(given)",
+                    "no such field in a half-layout file (set \"layout\": \"full\")",
+                ));
+            }
+            return Ok(());
+        }
+        let need = |name: &str, v: Option<f64>| {
+            v.ok_or_else(|| bad(f(name), "(absent)", "a value in a full-layout file"))
+        };
+        L::TYRE_TRACK.check(i, need("tyre_track_m", a.tyre_track_m)?)?;
+        L::UNIT_TRACK.check(i, need("unit_track_m", a.unit_track_m)?)?;
+        if a.kind.unwrap_or_default() == AxleKind::Solid {
+            L::AXLE_ROLL_INERTIA.check(i, need("roll_inertia_kg_m2", a.roll_inertia_kg_m2)?)?;
+        } else if a.roll_inertia_kg_m2.is_some() {
+            return Err(bad(
+                f("roll_inertia_kg_m2"),
+                "(given)",
+                "no roll inertia for an independent axle (each side is a mass)",
+            ));
+        }
+        L::ANTI_ROLL_BAR.check(i, a.anti_roll_bar_n_m_per_rad.unwrap_or(0.0))?;
+        L::LEFT_LOAD_FRACTION.check(i, a.left_load_fraction.unwrap_or(0.5))?;
+        Ok(())
+    }
+
     /// Checks every value; the first problem found is returned.
     pub fn validate(&self) -> Result<(), VehicleError> {
         use limits as L;
         L::PITCH_INERTIA.check(0, self.body.pitch_inertia_kg_m2)?;
+        match (self.layout, self.body.roll_inertia_kg_m2) {
+            (Layout::Full, Some(v)) => L::ROLL_INERTIA.check(0, v)?,
+            (Layout::Full, None) => {
+                return Err(bad(
+                    "body.roll_inertia_kg_m2",
+                    "(absent)",
+                    "a roll inertia in kg m^2 in a full-layout file",
+                ))
+            }
+            (Layout::Half, Some(_)) => {
+                return Err(bad(
+                    "body.roll_inertia_kg_m2",
+                    "(given)",
+                    "no roll inertia in a half-layout file (set \"layout\": \"full\")",
+                ))
+            }
+            (Layout::Half, None) => {}
+        }
         if self.axles.len() < 2 {
             return Err(bad("axles", self.axles.len(), "at least two axles"));
         }
@@ -477,13 +640,19 @@ impl Vehicle {
             L::POSITION.check(i, a.position_m)?;
             L::STATIC_LOAD.check(i, a.static_load_kg)?;
             L::UNSPRUNG_MASS.check(i, a.unsprung_mass_kg)?;
-            if a.unsprung_mass_kg >= a.static_load_kg {
+            let wheels = if self.layout == Layout::Full && a.kind == Some(AxleKind::Independent) {
+                2.0
+            } else {
+                1.0
+            };
+            if wheels * a.unsprung_mass_kg >= a.static_load_kg {
                 return Err(bad(
                     f("unsprung_mass_kg"),
                     a.unsprung_mass_kg,
-                    "less than the axle's static_load_kg",
+                    "less than the axle's static_load_kg (an independent axle: half of it)",
                 ));
             }
+            self.validate_axle_layout(i, a)?;
             L::TYRE_STIFFNESS.check(i, a.tyre.stiffness_n_per_m)?;
             L::TYRE_DAMPING.check(i, a.tyre.damping_n_s_per_m)?;
             if self.axles[..i].iter().any(|b| b.name == a.name) {
@@ -497,20 +666,45 @@ impl Vehicle {
                 "0 m (positions are measured from the front axle)",
             ));
         }
-        let mut unit_of_axle = vec![None; self.axles.len()];
+        let full = self.layout == Layout::Full;
+        let sides: &[Option<Side>] = if full {
+            &[Some(Side::Left), Some(Side::Right)]
+        } else {
+            &[None]
+        };
+        let mut unit_of_station = vec![None; self.axles.len() * sides.len()];
         for (i, u) in self.units.iter().enumerate() {
             let f = |s: &str| format!("units[{i}].{s}");
             let Some(ai) = self.axle_index(&u.axle) else {
                 return Err(bad(f("axle"), &u.axle, "the name of an axle in `axles`"));
             };
-            if unit_of_axle[ai].is_some() {
+            let Some(si) = sides.iter().position(|s| *s == u.side) else {
+                return Err(match u.side {
+                    None => bad(
+                        f("side"),
+                        "(absent)",
+                        "\"left\" or \"right\" in a full-layout file (one unit per wheel station)",
+                    ),
+                    Some(s) => bad(
+                        f("side"),
+                        format!("{s:?}"),
+                        "no side in a half-layout file (set \"layout\": \"full\" for both sides)",
+                    ),
+                });
+            };
+            let station = ai * sides.len() + si;
+            if unit_of_station[station].is_some() {
                 return Err(bad(
                     f("axle"),
                     &u.axle,
-                    "an axle that no other unit carries (one unit per axle)",
+                    if full {
+                        "a wheel station (axle and side) that no other unit carries"
+                    } else {
+                        "an axle that no other unit carries (one unit per axle)"
+                    },
                 ));
             }
-            unit_of_axle[ai] = Some(i);
+            unit_of_station[station] = Some(i);
             if self.units[..i].iter().any(|b| b.name == u.name) {
                 return Err(bad(f("name"), &u.name, "a unique unit name"));
             }
@@ -541,11 +735,19 @@ impl Vehicle {
                 L::STROKE_COMPRESSION.check(i, hi)?;
             }
         }
-        if let Some(ai) = unit_of_axle.iter().position(Option::is_none) {
+        if let Some(k) = unit_of_station.iter().position(Option::is_none) {
+            let a = &self.axles[k / sides.len()].name;
             return Err(bad(
                 "units",
-                format!("no unit for axle {}", self.axles[ai].name),
-                "one HP unit for every axle",
+                match sides[k % sides.len()] {
+                    None => format!("no unit for axle {a}"),
+                    Some(s) => format!("no unit for wheel station {a}{}", s.letter()),
+                },
+                if full {
+                    "one HP unit for every wheel station"
+                } else {
+                    "one HP unit for every axle"
+                },
             ));
         }
         L::OIL_DENSITY.check(0, self.oil.density_kg_per_m3)?;
@@ -583,11 +785,21 @@ impl Vehicle {
                 ));
             }
             for (k, a) in g.axles.iter().enumerate() {
-                if self.axle_index(a).is_none() || g.axles[..k].contains(a) {
+                // Full layout: an axle (both wheels) or a wheel station
+                // (axle name + L or R).
+                let station = full
+                    && a.len() > 1
+                    && (a.ends_with('L') || a.ends_with('R'))
+                    && self.axle_index(&a[..a.len() - 1]).is_some();
+                if (self.axle_index(a).is_none() && !station) || g.axles[..k].contains(a) {
                     return Err(bad(
                         format!("groups[{i}].axles[{k}]"),
                         a,
-                        "the name of an axle in `axles`, once",
+                        if full {
+                            "the name of an axle in `axles` or of a wheel station (axle name + L or R), once"
+                        } else {
+                            "the name of an axle in `axles`, once"
+                        },
                     ));
                 }
             }

@@ -145,11 +145,7 @@ pub fn spectral_load_sharing(
 
     let mut groups = Vec::new();
     for g in &model.vehicle.groups {
-        let idx: Vec<usize> = g
-            .axles
-            .iter()
-            .map(|n| model.vehicle.axle_index(n).expect("validated group"))
-            .collect();
+        let idx: Vec<usize> = model.group_stations(&g.axles);
         let loads: Vec<f64> = idx.iter().map(|&i| static_all[i]).collect();
         let m = spectral_metrics(
             &loads,

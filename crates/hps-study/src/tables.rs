@@ -407,7 +407,8 @@ pub fn table3(
 /// its results.
 pub fn has_paper_layout(model: &Model) -> bool {
     let v = &model.vehicle;
-    v.axles.len() == 3
+    v.layout == hps_model::vehicle::Layout::Half
+        && v.axles.len() == 3
         && v.groups.first().is_none_or(|g| {
             g.axles.len() == 2 && g.axles[0] == v.axles[1].name && g.axles[1] == v.axles[2].name
         })

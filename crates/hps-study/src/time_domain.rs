@@ -305,11 +305,7 @@ pub fn time_domain_load_sharing(
         })
         .collect();
     for g in &model.vehicle.groups {
-        let idx: Vec<usize> = g
-            .axles
-            .iter()
-            .map(|n| model.vehicle.axle_index(n).expect("validated group"))
-            .collect();
+        let idx: Vec<usize> = model.group_stations(&g.axles);
         let f: Vec<&[f64]> = idx.iter().map(|&i| forces[i].as_slice()).collect();
         let loads: Vec<f64> = idx.iter().map(|&i| static_all[i]).collect();
         let m = time_domain_metrics(&f, &loads)?;

@@ -314,3 +314,17 @@ pub fn parse_speeds_kmh(s: &str) -> Result<Vec<f64>> {
     }
     Ok(v)
 }
+
+/// Refuses a full-layout vehicle (MODEL.md §6) in a command that does not
+/// handle one yet (its groups, kerb and sizing index axles, not wheels),
+/// instead of computing wrong numbers.
+pub fn half_layout_only(v: &Vehicle, verb: &str) -> Result<()> {
+    if v.layout == hps_model::vehicle::Layout::Full {
+        bail!(
+            "hps {verb}: vehicle {:?} has \"layout\": \"full\" (both sides, MODEL.md 6), which this command does not handle yet; \
+             linearise, frf, simulate, table2 and table3 do",
+            v.name
+        );
+    }
+    Ok(())
+}

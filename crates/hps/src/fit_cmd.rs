@@ -297,6 +297,7 @@ pub fn run(a: Args) -> Result<()> {
         bail!("--targets: the target set is empty: give at least one target file");
     }
     let file = io::read_vehicle(&a.vehicle)?;
+    crate::design::half_layout_only(&file, "fit")?;
     let vehicle_name = a.vehicle.display().to_string();
     let mut choices = Vec::new();
     let (base, result) = if a.each_conductor_law {

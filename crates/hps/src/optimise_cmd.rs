@@ -333,6 +333,7 @@ struct Output {
 
 pub fn run(a: Args) -> Result<()> {
     let vehicle = a.law.apply(&io::read_vehicle(&a.vehicle)?);
+    crate::design::half_layout_only(&vehicle, "optimise")?;
     let laminar = vehicle
         .conductors
         .iter()

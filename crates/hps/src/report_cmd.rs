@@ -358,6 +358,7 @@ pub fn build(
     law: crate::design::ConductorLawArgs,
     bar: &crate::progress::Bar,
 ) -> Result<(Files, String)> {
+    crate::design::half_layout_only(vehicle, "report")?;
     let base = law.apply(vehicle);
     let model0 = Model::new(&base)?;
     let connected = !base.conductors.is_empty();
