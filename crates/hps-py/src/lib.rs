@@ -13,8 +13,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
 use anyhow::Result;
-use hps::design::{parse_designs, DesignArgs};
-use hps::{frf_cmd, io, linearise_cmd, report_cmd, simulate_cmd, tables_cmd};
+use hps::args::{parse_flag, BandArg, BoundsMm, Designs, SpeedsKmh, ValveArg};
+use hps::design::DesignArgs;
+use hps::{frf_cmd, io, linearise_cmd, optimise_cmd, report_cmd, simulate_cmd, tables_cmd};
 use hps_model::{Model, Vehicle};
 use hps_road::{AxleInputs, RoadProfile};
 use pyo3::create_exception;
@@ -103,7 +104,8 @@ fn linearise(
 ) -> PyResult<String> {
     call(py, || {
         let v = designed(vehicle, &design)?;
-        linearise_cmd::Linearised::new(v, valve, all_outputs)?.export_json()
+        linearise_cmd::Linearised::new(v, parse_flag::<ValveArg>("--valve", valve)?, all_outputs)?
+            .export_json()
     })
 }
 
@@ -119,6 +121,35 @@ type FrfRaw<'py> = (
     String,
 );
 
+/// A response as `FrfRaw`'s parts: complex values `[output, input,
+/// frequency]` as interleaved re, im, then the shape, names and method.
+fn response_raw(
+    r: &hps_frf::FrequencyResponse,
+) -> (Vec<f64>, usize, usize, Vec<String>, Vec<String>, String) {
+    let (p, m) = (r.outputs().len(), r.inputs().len());
+    let mut values = Vec::with_capacity(2 * p * m * r.omega().len());
+    for i in 0..p {
+        for j in 0..m {
+            for g in r.get(i, j) {
+                values.extend([g.re, g.im]);
+            }
+        }
+    }
+    let names = |s: &[hps_lti::Signal]| s.iter().map(|x| x.name.clone()).collect::<Vec<_>>();
+    (
+        values,
+        p,
+        m,
+        names(r.outputs()),
+        names(r.inputs()),
+        r.method().name().to_string(),
+    )
+}
+
+fn grid_of(freqs_hz: Vec<f64>) -> Result<hps_frf::FrequencyGrid> {
+    hps_frf::FrequencyGrid::from_hz(freqs_hz).map_err(|e| anyhow::anyhow!("freqs_hz: {e}"))
+}
+
 #[pyfunction]
 fn frf<'py>(
     py: Python<'py>,
@@ -127,33 +158,53 @@ fn frf<'py>(
     design: Design,
     valve: &str,
 ) -> PyResult<FrfRaw<'py>> {
-    let (values, p, m, outs, ins, method, valve) = call(py, || {
+    let ((values, p, m, outs, ins, method), valve) = call(py, || {
         let v = designed(vehicle, &design)?;
-        let dm = frf_cmd::DesignModel::new(&v, v.name.clone(), valve)?;
-        let grid = hps_frf::FrequencyGrid::from_hz(freqs_hz)
-            .map_err(|e| anyhow::anyhow!("freqs_hz: {e}"))?;
-        let r = dm.sweep(&grid)?;
-        let (p, m) = (r.outputs().len(), r.inputs().len());
-        let mut values = Vec::with_capacity(2 * p * m * grid.len());
-        for i in 0..p {
-            for j in 0..m {
-                for g in r.get(i, j) {
-                    values.extend([g.re, g.im]);
-                }
-            }
-        }
-        let names = |s: &[hps_lti::Signal]| s.iter().map(|x| x.name.clone()).collect::<Vec<_>>();
-        Ok((
-            values,
-            p,
-            m,
-            names(r.outputs()),
-            names(r.inputs()),
-            r.method().name().to_string(),
-            dm.valve,
-        ))
+        let dm = frf_cmd::DesignModel::new(&v, v.name.clone(), parse_flag("--valve", valve)?)?;
+        let r = dm.sweep(&grid_of(freqs_hz)?)?;
+        Ok((response_raw(&r), dm.valve))
     })?;
     Ok((f64_bytes(py, &values), p, m, outs, ins, method, valve))
+}
+
+fn f64s(raw: &[u8]) -> Vec<f64> {
+    raw.chunks_exact(8)
+        .map(|c| f64::from_ne_bytes(c.try_into().expect("8 bytes")))
+        .collect()
+}
+
+/// The FRF of a state space given as row-major native-endian f64 `bytes`
+/// (`a` n x n, `b` n x m, `c` p x n, `d` and `e` p x m) at `freqs_hz`: the
+/// evaluator of `hps frf --state-space`. Returns `FrfRaw` (valve empty).
+#[pyfunction]
+#[pyo3(signature = (n, m, p, a, b, c, d, e, freqs_hz))]
+fn state_space_frf<'py>(
+    py: Python<'py>,
+    n: usize,
+    m: usize,
+    p: usize,
+    a: &[u8],
+    b: &[u8],
+    c: &[u8],
+    d: &[u8],
+    e: Option<&[u8]>,
+    freqs_hz: Vec<f64>,
+) -> PyResult<FrfRaw<'py>> {
+    let (a, b, c, d, e) = (f64s(a), f64s(b), f64s(c), f64s(d), e.map(f64s));
+    let (values, p, m, outs, ins, method) = call(py, || {
+        let ss = hps::ss_file::from_row_major(n, m, p, &a, &b, &c, &d, e.as_deref())?;
+        let r = frf_cmd::sweep_state_space(&ss, &grid_of(freqs_hz)?)?;
+        Ok(response_raw(&r))
+    })?;
+    Ok((
+        f64_bytes(py, &values),
+        p,
+        m,
+        outs,
+        ins,
+        method,
+        String::new(),
+    ))
 }
 
 /// Runs the vehicle with its design over the inputs `setup` builds (and
@@ -209,8 +260,8 @@ fn simulate_road<'py>(
 ) -> PyResult<(Vec<String>, Bound<'py, PyBytes>)> {
     simulated(py, vehicle, &design, rtol, sample_rate_hz, |model| {
         let spec = hps_road::RandomRoadSpec {
-            class: simulate_cmd::parse_class(class)?,
-            band: simulate_cmd::parse_band(band)?,
+            class: parse_flag("--class", class)?,
+            band: parse_flag::<BandArg>("--band-cycles-per-m", band)?.0,
             length: distance_m,
             seed,
         };
@@ -223,7 +274,11 @@ fn simulate_road<'py>(
 fn table2(py: Python<'_>, vehicle: &str, designs: &str, design: Design) -> PyResult<String> {
     call(py, || {
         let v = designed(vehicle, &design)?;
-        let t = hps_study::table2(&v, &parse_designs(designs)?, &Default::default())?;
+        let t = hps_study::table2(
+            &v,
+            &parse_flag::<Designs>("--designs", designs)?.0,
+            &Default::default(),
+        )?;
         io::json_text(&t)
     })
 }
@@ -244,10 +299,68 @@ fn table3(
 ) -> PyResult<String> {
     call(py, || {
         let v = designed(vehicle, &design)?;
-        let settings =
-            tables_cmd::table3_settings(class, band, speeds_kmh, seed, distance_m, spectral_only)?;
-        let t = hps_study::table3(&v, &parse_designs(designs)?, &settings)?;
+        let settings = tables_cmd::table3_settings(
+            parse_flag("--class", class)?,
+            parse_flag::<BandArg>("--band", band)?.0,
+            &parse_flag::<SpeedsKmh>("--speeds-kmh", speeds_kmh)?.0,
+            seed,
+            distance_m,
+            spectral_only,
+        )?;
+        let t = hps_study::table3(
+            &v,
+            &parse_flag::<Designs>("--designs", designs)?.0,
+            &settings,
+        )?;
         io::json_text(&t)
+    })
+}
+
+/// `hps optimise --json`: the JSON text. The options are the CLI's flags
+/// (`weight` and `pareto` exclude each other; neither: weight 0.5), with
+/// the same range checks and the same library function.
+#[pyfunction]
+fn optimise(
+    py: Python<'_>,
+    vehicle: &str,
+    friction: Option<&str>,
+    dynamics: Option<&str>,
+    weight: Option<f64>,
+    pareto: Option<usize>,
+    schedule: bool,
+    class: &str,
+    band: &str,
+    speeds_kmh: &str,
+    bounds_mm: &str,
+    worst: bool,
+    no_reynolds_limit: bool,
+) -> PyResult<String> {
+    call(py, || {
+        use hps::design::{in_range, lim};
+        if weight.is_some() && pareto.is_some() {
+            anyhow::bail!("--weight cannot be used with --pareto");
+        }
+        if let Some(w) = weight {
+            in_range("--weight", w, lim::WEIGHT)?;
+        }
+        if let Some(n) = pareto {
+            let (lo, hi, unit) = lim::PARETO;
+            if !(lo..=hi).contains(&n) {
+                anyhow::bail!("--pareto = {n}: expected a number from {lo} to {hi} {unit}");
+            }
+        }
+        let law = hps::design::ConductorLawArgs::from_names(friction, dynamics)?;
+        let v = law.apply(&self::vehicle(vehicle)?);
+        let s = optimise_cmd::settings(
+            parse_flag("--class", class)?,
+            parse_flag::<BandArg>("--band", band)?.0,
+            &parse_flag::<SpeedsKmh>("--speeds-kmh", speeds_kmh)?.0,
+            parse_flag::<BoundsMm>("--bounds-mm", bounds_mm)?.0,
+            worst,
+            !no_reynolds_limit && optimise_cmd::laminar(&v),
+        );
+        let drivers = optimise_cmd::Drivers::from_flags(weight, pareto, schedule);
+        io::json_text(&optimise_cmd::compute(&v, &s, drivers, &|_| {})?)
     })
 }
 
@@ -262,13 +375,24 @@ fn report(
     spectral_only: bool,
     friction: Option<&str>,
     dynamics: Option<&str>,
+    designs: Option<&str>,
 ) -> PyResult<usize> {
     call(py, || {
         let out = Path::new(out);
         io::check_folder_target(out)?;
         let law = hps::design::ConductorLawArgs::from_names(friction, dynamics)?;
         let bar = hps::progress::Bar::new(0, 2);
-        let built = report_cmd::build(&self::vehicle(vehicle)?, source, spectral_only, law, &bar);
+        let designs = designs
+            .map(|d| parse_flag::<Designs>("--designs", d))
+            .transpose()?;
+        let built = report_cmd::build(
+            &self::vehicle(vehicle)?,
+            source,
+            spectral_only,
+            law,
+            designs.as_ref().map(|d| d.0.as_slice()),
+            &bar,
+        );
         bar.finish();
         let (files, _) = built?;
         report_cmd::write(out, files)
@@ -292,10 +416,12 @@ fn _hps(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(vehicle_from_file, m)?)?;
     m.add_function(wrap_pyfunction!(linearise, m)?)?;
     m.add_function(wrap_pyfunction!(frf, m)?)?;
+    m.add_function(wrap_pyfunction!(state_space_frf, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_bump, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_road, m)?)?;
     m.add_function(wrap_pyfunction!(table2, m)?)?;
     m.add_function(wrap_pyfunction!(table3, m)?)?;
+    m.add_function(wrap_pyfunction!(optimise, m)?)?;
     m.add_function(wrap_pyfunction!(report, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     Ok(())

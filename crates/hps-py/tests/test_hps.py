@@ -87,7 +87,56 @@ def test_linearise_equals_the_cli_json_bit_for_bit(cli_json, kwargs, flags):
     assert ss.state_names == [s["name"] for s in r["states"]]
     assert ss.input_names == [s["name"] for s in r["inputs"]]
     assert ss.output_names == [s["name"] for s in r["outputs"]]
-    assert ss.modes == ref["modes"]
+    # The modal table: the JSON's modes, as columns.
+    assert ss.modes.rows() == ref["modes"]
+    assert len(ss.modes) == len(ref["modes"])
+    assert ss.modes.labels == [m["label"] for m in ref["modes"]]
+    assert np.array_equal(ss.modes.frequency_hz, [m["natural_frequency_hz"] for m in ref["modes"]])
+    assert np.array_equal(ss.modes.damping_ratio, [m["damping_ratio"] for m in ref["modes"]])
+
+
+def test_modal_table_columns_match_the_eigenvalues_and_print_as_a_table(vehicle):
+    modes = vehicle.linearise(conductor_diameter_mm=20).modes
+    assert isinstance(modes, hps.ModalTable)
+    # Reference: the definitions f_n = |lambda| / (2 pi), zeta = -Re(lambda) / |lambda|
+    # applied to the table's own eigenvalues (independent of hps's columns).
+    lam = modes.eigenvalue
+    np.testing.assert_allclose(modes.frequency_hz, np.abs(lam) / (2 * np.pi), rtol=1e-12)
+    np.testing.assert_allclose(modes.damping_ratio, -lam.real / np.abs(lam), rtol=1e-12, atol=1e-15)
+    text = repr(modes)
+    lines = text.splitlines()
+    assert lines[0].split() == ["mode", "frequency_hz", "damping_ratio"]
+    assert len(lines) == len(modes) + 1
+    for line, label, f in zip(lines[1:], modes.labels, modes.frequency_hz):
+        assert line.startswith(label)
+        assert abs(float(line.split()[-2]) - f) <= 5e-5  # printed to 4 decimals
+
+
+# ---------------------------------------------------------------- optimise
+
+
+@pytest.mark.parametrize(
+    "kwargs, flags",
+    [
+        (dict(speeds_kmh=[80]), ["--speeds-kmh", "80"]),
+        (
+            dict(speeds_kmh=[70, 90], pareto=3, schedule=True, band_cycles_per_m=(0.01, 0.4)),
+            ["--speeds-kmh", "70,90", "--pareto", "3", "--schedule", "--band", "0.01,0.4"],
+        ),
+        (
+            dict(weight=0.3, speeds_kmh=[60], bounds_mm=(8, 30), worst=True, conductor_friction="all-regime"),
+            ["--weight", "0.3", "--speeds-kmh", "60", "--bounds-mm", "8,30", "--worst", "--conductor-friction", "all-regime"],
+        ),
+    ],
+)
+def test_optimise_equals_the_cli_json(cli_json, tmp_path, vehicle, kwargs, flags):
+    # Reference: hps optimise --json with the same flags (the same library
+    # function, so the same numbers: the JSON's shortest round-trip decimals).
+    ref = cli_json("optimise", FIX, "--json", "--out", str(tmp_path / "opt"), *flags)
+    got = vehicle.optimise(**kwargs)
+    assert got == ref
+    assert (got["front"] is None) == ("pareto" not in kwargs)
+    assert (got["schedule"] is None) == ("schedule" not in kwargs)
 
 
 def test_to_control_matches_python_controls_own_frequency_response(vehicle):
@@ -107,6 +156,70 @@ def test_to_control_matches_python_controls_own_frequency_response(vehicle):
     # matrix with condition ~1e6: agree to 1e-9 of the largest gain.
     scale = np.abs(ref).max()
     assert np.abs(got - ref).max() <= 1e-9 * scale
+
+
+# ---------------------------------------------------------------- state-space FRF
+
+
+MSD = dict(m=2.0, c=1.5, k=200.0)  # kg, N s/m, N/m
+
+
+def _msd():
+    m, c, k = MSD["m"], MSD["c"], MSD["k"]
+    A = np.array([[0.0, 1.0], [-k / m, -c / m]])
+    return A, np.array([[0.0], [1.0 / m]]), np.array([[1.0, 0.0]]), np.array([[0.0]])
+
+
+def test_state_space_frf_matches_the_mass_spring_damper_closed_form():
+    A, B, C, D = _msd()
+    f = np.logspace(-1, 2, 500)
+    w = 2 * np.pi * f
+    g = hps.state_space_frf(A, B, C, D, f)
+    # Reference: G(jw) = 1 / (k - m w^2 + j c w), the closed form.
+    ref = 1.0 / (MSD["k"] - MSD["m"] * w**2 + 1j * MSD["c"] * w)
+    assert g.shape == (1, 1, len(f))
+    np.testing.assert_allclose(g[0, 0], ref, rtol=1e-10, atol=0)
+    # A derivative feedthrough adds jw E (y = C x + D u + E du/dt).
+    g_e = hps.state_space_frf(A, B, C, D, f, E=np.array([[0.5]]))
+    np.testing.assert_allclose(g_e[0, 0], ref + 0.5j * w, rtol=1e-10, atol=0)
+
+
+def test_state_space_frf_equals_the_cli_state_space_csv(cli, tmp_path):
+    A, B, C, D = _msd()
+    path = tmp_path / "msd.json"
+    path.write_text(json.dumps(dict(A=A.tolist(), B=B.tolist(), C=C.tolist(), D=D.tolist())))
+    cli("frf", "--state-space", str(path), "--out", str(tmp_path / "out"))
+    ref = read_csv(tmp_path / "out" / "frf.csv")  # reference: hps frf --state-space
+    g = hps.state_space_frf(A, B, C, D, ref["freq_hz"])
+    # The same evaluator; the frequencies go through Hz and back (1 ulp of w),
+    # so equal to 1e-12 rather than bit for bit.
+    np.testing.assert_allclose(g[0, 0].real, ref["G11_re"], rtol=0, atol=1e-12 * np.abs(g).max())
+    np.testing.assert_allclose(g[0, 0].imag, ref["G11_im"], rtol=0, atol=1e-12 * np.abs(g).max())
+
+
+def test_a_state_spaces_frf_equals_the_vehicles(vehicle):
+    # Reference: Vehicle.frf (the exact model of the design; with the paper's
+    # quasi-steady conductors the same state space as linearise's).
+    f = np.logspace(-1, np.log10(30.0), 300)
+    ss = vehicle.linearise(conductor_diameter_mm=20)
+    got = ss.frf(f)
+    ref = vehicle.frf(f, conductor_diameter_mm=20)
+    assert got.output_names == ref.output_names and got.input_names == ref.input_names
+    assert np.abs(got - ref).max() <= 1e-9 * np.abs(ref).max()
+
+
+@pytest.mark.parametrize(
+    "mats, needle",
+    [
+        (lambda A, B, C, D: (A, B, np.ones((1, 3)), D), "C has 3 entries; expected 1 x 2"),
+        (lambda A, B, C, D: (A, B, C, np.array([[np.nan]])), "matrix D has a non-finite entry at (0, 0)"),
+        (lambda A, B, C, D: (A, B.ravel(), C, D), "B: expected a 2-D matrix"),
+    ],
+)
+def test_bad_state_space_matrices_raise_hps_error_naming_the_matrix(mats, needle):
+    with pytest.raises(hps.HpsError) as e:
+        hps.state_space_frf(*mats(*_msd()), [1.0, 2.0])
+    assert needle in str(e.value)
 
 
 # ---------------------------------------------------------------- frf
@@ -233,8 +346,13 @@ def test_a_negative_static_load_names_field_value_and_unit_as_the_cli(cli, tmp_p
 @pytest.mark.parametrize(
     "call, flags, needle",
     [
-        (lambda v: v.linearise(valve="harmonic:99"), ["--valve", "harmonic:99"], "--valve harmonic = 99: expected a number from 0 to 10 m/s"),
-        (lambda v: v.linearise(valve="wobbly"), ["--valve", "wobbly"], "--valve `wobbly`"),
+        (lambda v: v.linearise(valve="harmonic:99"), ["--valve", "harmonic:99"], "invalid value 'harmonic:99' for '--valve"),
+        (lambda v: v.linearise(valve="harmonic:99"), ["--valve", "harmonic:99"], "harmonic = 99: expected a number from 0 to 10 m/s"),
+        (lambda v: v.linearise(valve="wobbly"), ["--valve", "wobbly"], "invalid value 'wobbly' for '--valve"),
+        (lambda v: v.optimise(weight=1.5), None, "--weight = 1.5: expected a number from 0 to 1"),
+        (lambda v: v.optimise(weight=0.5, pareto=5), None, "--weight cannot be used with --pareto"),
+        (lambda v: v.optimise(bounds_mm=(40, 5)), None, "expected lo,hi with 0 < lo < hi, in mm"),
+        (lambda v: v.table3(road_class="Q"), None, "invalid value 'Q' for '--class'"),
         (lambda v: v.linearise(conductor_diameter_mm=500), None, "--conductor-diameter-mm = 500: expected a number from 0.1 to 200 mm"),
         (lambda v: v.linearise(conductor_friction="turbulent"), None, "--conductor-friction `turbulent`: expected one of laminar, all-regime"),
         (lambda v: v.table3(designs=[20, 20.0000000001]), None, "repeats"),

@@ -55,6 +55,20 @@ impl Design {
         })
     }
 
+    /// Whether `self` and `other` are the same design: both unconnected, or
+    /// diameters equal to a relative 1e-9 or rounding to the same µm (the
+    /// resolution of labels and file names). Designs are compared by this,
+    /// never by their labels.
+    pub fn same(&self, other: &Design) -> bool {
+        match (self, other) {
+            (Design::Unconnected, Design::Unconnected) => true,
+            (Design::ConductorDiameter(a), Design::ConductorDiameter(b)) => {
+                (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) || round_mm(*a) == round_mm(*b)
+            }
+            _ => false,
+        }
+    }
+
     /// Index of this design among [`Design::paper`] (diameters compared to
     /// 1 µm), for looking up the paper's values.
     pub(crate) fn paper_column(&self) -> Option<usize> {

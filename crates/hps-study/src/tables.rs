@@ -84,7 +84,12 @@ pub struct Table2Axle {
 /// One design over the bump.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Table2Row {
+    /// The design's label (`d = 20 mm`, `unconnected`), for texts and files.
     pub design: String,
+    /// The design itself: compare designs by this ([`Design::same`]), never
+    /// by the label. Not serialised (the JSON has the label and diameter).
+    #[serde(skip)]
+    pub design_value: Design,
     pub conductor_diameter_mm: Option<f64>,
     pub axles: Vec<Table2Axle>,
     /// Highest conductor Reynolds number of the run (None: unconnected).
@@ -146,6 +151,7 @@ pub fn bump_peaks(
         .reduce(f64::max);
     Ok(Table2Row {
         design: design.label(),
+        design_value: *design,
         conductor_diameter_mm: design.diameter_mm(),
         axles: model
             .axles
@@ -239,7 +245,12 @@ impl Default for Table3Settings {
 /// One design at one speed.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Table3Cell {
+    /// The design's label (`d = 20 mm`, `unconnected`), for texts and files.
     pub design: String,
+    /// The design itself: compare designs by this ([`Design::same`]), never
+    /// by the label. Not serialised (the JSON has the label and diameter).
+    #[serde(skip)]
+    pub design_value: Design,
     pub conductor_diameter_mm: Option<f64>,
     pub speed_kmh: f64,
     /// The axle group whose DLSC is given (the vehicle's first group).
@@ -308,6 +319,7 @@ pub fn table3_cell(
     let fp = spec.stochastic.as_ref().expect("stochastic at road");
     let mut cell = Table3Cell {
         design: design.label(),
+        design_value: *design,
         conductor_diameter_mm: design.diameter_mm(),
         speed_kmh,
         group: group.name.clone(),

@@ -1,28 +1,41 @@
 //! `hps frf`: the tyre-force transfer matrix G11…G33 (N/m) of several
 //! designs, as Bode and panel SVGs (the paper's Fig. 3 among them) and one
-//! CSV per design with unit-carrying columns.
+//! CSV per design with unit-carrying columns; with `--state-space`, the same
+//! files for any linear model given as JSON (`ss_file`), through the same
+//! evaluator, grid and output code.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use hps_frf::{FrequencyGrid, FrequencyResponse};
+use hps_frf::{FrequencyGrid, FrequencyResponse, FrfEvaluator, FrfOptions};
 use hps_linear::{linearise, modes, OutputSet};
+use hps_lti::StateSpace;
 use hps_report::{Axis, BodeCurve, BodeFigure, Panel, PanelFigure, Series, Table};
 use hps_study::ExactModel;
 use rayon::prelude::*;
 
-use crate::design::{lim, parse_designs, ranged, ConductorLawArgs, Design};
+use crate::args::{Designs, ValveArg};
+use crate::design::{lim, ranged, ConductorLawArgs, Design};
 use crate::io;
-use crate::linearise_cmd::parse_valve;
 use crate::out::outln;
 
 #[derive(clap::Args)]
 pub struct Args {
     /// Vehicle file (JSON).
-    pub vehicle: PathBuf,
+    #[arg(required_unless_present = "state_space")]
+    pub vehicle: Option<PathBuf>,
+    /// FRFs of this state space instead of a vehicle: hps's own `linearise
+    /// --json` output, or a JSON object with `A, B, C, D` (arrays of rows),
+    /// optional `E` (y = Cx + Du + E du/dt) and optional `state_names`,
+    /// `input_names`, `output_names`. Writes `frf.csv`, `frf_matrix.svg` and
+    /// one Bode SVG per output and input.
+    #[arg(long, value_name = "FILE", conflicts_with_all = [
+        "vehicle", "designs", "valve", "conductor_friction", "conductor_dynamics", "inertance",
+    ])]
+    pub state_space: Option<PathBuf>,
     /// Designs to compare: `unconnected` and/or conductor diameters in mm.
     #[arg(long, default_value = "unconnected,10,20,30")]
-    pub designs: String,
+    pub designs: Designs,
     /// Lowest frequency, Hz.
     #[arg(long, default_value_t = 0.1, value_parser = ranged(lim::FREQUENCY_HZ))]
     pub from_hz: f64,
@@ -34,7 +47,7 @@ pub struct Args {
     pub points: usize,
     /// Valve linearisation (see `hps linearise --help`).
     #[arg(long, default_value = "stochastic")]
-    pub valve: String,
+    pub valve: ValveArg,
     #[command(flatten)]
     pub law: ConductorLawArgs,
     /// Output folder.
@@ -42,8 +55,11 @@ pub struct Args {
     pub out: PathBuf,
 }
 
-/// One computed design: its label, valve description and response.
+/// One computed design: the design, its label, valve description and response.
 pub struct DesignFrf {
+    /// `None` for a state space given as a file (`--state-space`).
+    pub design: Option<Design>,
+    /// Legend text (the design's label, or a variant of it in the report).
     pub label: String,
     pub valve: String,
     pub response: FrequencyResponse,
@@ -63,9 +79,9 @@ pub struct DesignModel {
 impl DesignModel {
     /// Linearises `vehicle` (its design and conductor law already applied)
     /// under the `--valve` linearisation `valve`, tyre forces as outputs.
-    pub fn new(vehicle: &hps_model::Vehicle, label: String, valve: &str) -> Result<Self> {
+    pub fn new(vehicle: &hps_model::Vehicle, label: String, valve: ValveArg) -> Result<Self> {
         let model = hps_model::Model::new(vehicle)?;
-        let spec = parse_valve(valve, &model)?;
+        let spec = valve.resolve(&model)?;
         let lin = linearise(&model, &spec.valve, OutputSet::tyre_forces_only())?;
         let exact = ExactModel::new(&model, &spec.valve, OutputSet::tyre_forces_only(), None)?;
         Ok(DesignModel {
@@ -100,7 +116,7 @@ impl DesignModel {
 pub fn compute(
     vehicle: &hps_model::Vehicle,
     designs: &[Design],
-    valve: &str,
+    valve: ValveArg,
     law: ConductorLawArgs,
     from_hz: f64,
     to_hz: f64,
@@ -123,7 +139,9 @@ pub fn compute(
     Ok(models
         .into_iter()
         .zip(responses)
-        .map(|(m, response)| DesignFrf {
+        .zip(designs)
+        .map(|((m, response), &design)| DesignFrf {
+            design: Some(design),
             label: m.label,
             valve: m.valve,
             response,
@@ -143,11 +161,49 @@ pub fn gij(i: usize, j: usize, n: usize) -> String {
     }
 }
 
-fn axle_names(r: &FrequencyResponse) -> Vec<String> {
-    r.inputs()
-        .iter()
-        .map(|s| s.name.trim_start_matches("z_r_").to_string())
-        .collect()
+/// How a signal prints in titles: hps's own `F_t_<axle>` and `z_r_<axle>`
+/// as `F_t,<axle>` and `z_r,<axle>`, any other by its name.
+fn shown(name: &str) -> String {
+    for p in ["F_t", "z_r"] {
+        if let Some(rest) = name.strip_prefix(p).and_then(|r| r.strip_prefix('_')) {
+            return format!("{p},{rest}");
+        }
+    }
+    name.to_string()
+}
+
+/// The unit of output `i` per input `j` (0-based), e.g. `N/m`; empty when
+/// neither signal has a unit.
+fn ratio_unit(r: &FrequencyResponse, i: usize, j: usize) -> String {
+    match (r.outputs()[i].unit.as_str(), r.inputs()[j].unit.as_str()) {
+        ("", "") => String::new(),
+        (o, "") => o.to_string(),
+        ("", u) => format!("1/{u}"),
+        (o, u) => format!("{o}/{u}"),
+    }
+}
+
+/// `|G23| [N/m]`, or `|G23|` without a unit.
+fn magnitude_label(r: &FrequencyResponse, i: usize, j: usize) -> String {
+    let g = gij(i, j, r.outputs().len().max(r.inputs().len()));
+    match ratio_unit(r, i - 1, j - 1) {
+        u if u.is_empty() => format!("|{g}|"),
+        u => format!("|{g}| [{u}]"),
+    }
+}
+
+/// A unit as a column-name suffix: `N/m` → `_n_per_m`, none → ``.
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        return String::new();
+    }
+    let s: String = unit
+        .to_lowercase()
+        .replace('/', "_per_")
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    format!("_{}", s.trim_matches('_'))
 }
 
 /// A panel figure of the chosen (output, input) pairs, 1-based like G_ij.
@@ -158,19 +214,19 @@ pub fn panel_figure(
     cols: usize,
     caption: &str,
 ) -> PanelFigure {
-    let names = axle_names(&frfs[0].response);
-    let n = names.len();
+    let r0 = &frfs[0].response;
+    let n = r0.outputs().len().max(r0.inputs().len());
     let panels = pairs
         .iter()
         .map(|&(i, j)| Panel {
             title: format!(
-                "{}: F_t,{} per z_r,{}",
+                "{}: {} per {}",
                 gij(i, j, n),
-                names[i - 1],
-                names[j - 1]
+                shown(&r0.outputs()[i - 1].name),
+                shown(&r0.inputs()[j - 1].name)
             ),
             x: Axis::log("Frequency [Hz]"),
-            y: Axis::log(format!("|{}| [N/m]", gij(i, j, n))),
+            y: Axis::log(magnitude_label(r0, i, j)),
             series: frfs
                 .iter()
                 .map(|f| {
@@ -192,8 +248,7 @@ pub fn panel_figure(
 }
 
 pub fn bode_figure(frfs: &[DesignFrf], i: usize, j: usize, caption: &str) -> BodeFigure {
-    let n = frfs[0].response.inputs().len();
-    let mut fig = BodeFigure::new(caption, format!("|{}| [N/m]", gij(i, j, n)));
+    let mut fig = BodeFigure::new(caption, magnitude_label(&frfs[0].response, i, j));
     fig.curves = frfs
         .iter()
         .map(|f| BodeCurve {
@@ -206,8 +261,9 @@ pub fn bode_figure(frfs: &[DesignFrf], i: usize, j: usize, caption: &str) -> Bod
     fig
 }
 
-/// The CSV of one design: `freq_hz`, then re, im, magnitude and unwrapped
-/// phase of every G_ij.
+/// The CSV of one design: `freq_hz`, then re, im, magnitude (each with the
+/// unit of output per input, `_n_per_m` for tyre force per road
+/// displacement) and unwrapped phase of every G_ij.
 pub fn csv_table(f: &DesignFrf) -> Result<Table> {
     let r = &f.response;
     let (p, m) = (r.outputs().len(), r.inputs().len());
@@ -216,8 +272,9 @@ pub fn csv_table(f: &DesignFrf) -> Result<Table> {
     for i in 1..=p {
         for j in 1..=m {
             let g = gij(i, j, n);
-            for part in ["re_n_per_m", "im_n_per_m", "mag_n_per_m"] {
-                headers.push(format!("{g}_{part}"));
+            let unit = unit_suffix(&ratio_unit(r, i - 1, j - 1));
+            for part in ["re", "im", "mag"] {
+                headers.push(format!("{g}_{part}{unit}"));
             }
             headers.push(format!("{g}_phase_deg"));
         }
@@ -240,6 +297,93 @@ pub fn csv_table(f: &DesignFrf) -> Result<Table> {
     Ok(t)
 }
 
+/// The FRF of a state space given as a file: the grid refined at the
+/// eigenvalues of its `A` ([`FrequencyGrid::auto`]), the evaluator chosen
+/// and verified for that grid (modal fast path, Hessenberg, dense LU), as
+/// for a vehicle's design.
+pub fn compute_state_space(
+    ss: &StateSpace,
+    label: String,
+    from_hz: f64,
+    to_hz: f64,
+    points: usize,
+) -> Result<DesignFrf> {
+    let grid = FrequencyGrid::auto(ss, from_hz, to_hz, points)?;
+    let response = sweep_state_space(ss, &grid)
+        .map_err(|e| anyhow::anyhow!("frequency response of {label}: {e}"))?;
+    Ok(DesignFrf {
+        design: None,
+        label,
+        valve: String::new(),
+        response,
+    })
+}
+
+/// The response of a state space on `grid`, by the evaluator chosen and
+/// verified for that grid (what `frf --state-space` and the Python
+/// package's `state_space_frf` compute).
+pub fn sweep_state_space(
+    ss: &StateSpace,
+    grid: &FrequencyGrid,
+) -> Result<FrequencyResponse, hps_frf::FrfError> {
+    FrfEvaluator::for_grid(ss, grid, &FrfOptions::default())?.sweep(grid)
+}
+
+/// Adds the FRF files of `frfs` (responses with the same signals) under
+/// `out`: the panel matrix of every pair, one Bode figure per pair (for a
+/// vehicle, whose transfer matrix is symmetric in shape, `i <= j` only, and
+/// the paper's Fig. 3 with three axles or more) and one CSV per response,
+/// named by `csv_name`.
+fn add_files(
+    files: &mut io::OutputSet,
+    frfs: &[DesignFrf],
+    out: &Path,
+    caption: &str,
+    vehicle: bool,
+    csv_name: impl Fn(&DesignFrf) -> String,
+) -> Result<()> {
+    let r0 = &frfs[0].response;
+    let (p, m) = (r0.outputs().len(), r0.inputs().len());
+    let n = p.max(m);
+    let all: Vec<(usize, usize)> = (1..=p).flat_map(|i| (1..=m).map(move |j| (i, j))).collect();
+    files.add(
+        out.join("frf_matrix.svg"),
+        hps_report::panel_svg(&panel_figure(frfs, &all, p, m, caption))?,
+    )?;
+    if vehicle && n >= 3 {
+        let fig3 = panel_figure(
+            frfs,
+            &[(2, 2), (2, 3), (3, 2), (3, 3)],
+            2,
+            2,
+            "Fig. 3 of the paper: tandem tyre-force FRFs",
+        );
+        files.add(out.join("fig3.svg"), hps_report::panel_svg(&fig3)?)?;
+    }
+    for &(i, j) in &all {
+        if i <= j || !vehicle {
+            let g = gij(i, j, n);
+            let c = if vehicle {
+                format!("{g}: tyre force per road displacement")
+            } else {
+                format!(
+                    "{g}: {} per {}",
+                    r0.outputs()[i - 1].name,
+                    r0.inputs()[j - 1].name
+                )
+            };
+            files.add(
+                out.join(format!("bode_{g}.svg")),
+                hps_report::bode_svg(&bode_figure(frfs, i, j, &c))?,
+            )?;
+        }
+    }
+    for f in frfs {
+        files.add(out.join(csv_name(f)), hps_report::csv(&csv_table(f)?))?;
+    }
+    Ok(())
+}
+
 pub fn file_stem(label: &str) -> String {
     label
         .replace("d = ", "d")
@@ -247,60 +391,84 @@ pub fn file_stem(label: &str) -> String {
         .replace('.', "p")
 }
 
-pub fn run(a: Args) -> Result<()> {
-    let vehicle = io::read_vehicle(&a.vehicle)?;
-    let designs = parse_designs(&a.designs)?;
-    if !(a.from_hz.is_finite() && a.to_hz.is_finite() && a.from_hz > 0.0 && a.to_hz > a.from_hz) {
-        bail!(
-            "--from-hz {} --to-hz {}: expected 0 < from < to, in Hz",
-            a.from_hz,
-            a.to_hz
-        );
+/// Checks `--from-hz` and `--to-hz` together.
+fn check_band(from_hz: f64, to_hz: f64) -> Result<()> {
+    if !(from_hz.is_finite() && to_hz.is_finite() && from_hz > 0.0 && to_hz > from_hz) {
+        bail!("--from-hz {from_hz} --to-hz {to_hz}: expected 0 < from < to, in Hz");
     }
-    let frfs = compute(
-        &vehicle, &designs, &a.valve, a.law, a.from_hz, a.to_hz, a.points,
-    )?;
-    let n = frfs[0].response.inputs().len();
-    let mut files = io::OutputSet::files();
-    let all: Vec<(usize, usize)> = (1..=n).flat_map(|i| (1..=n).map(move |j| (i, j))).collect();
-    let caption = format!("{}: tyre force per road displacement", vehicle.name);
-    files.add(
-        a.out.join("frf_matrix.svg"),
-        hps_report::panel_svg(&panel_figure(&frfs, &all, n, n, &caption))?,
-    )?;
-    if n >= 3 {
-        let fig3 = panel_figure(
-            &frfs,
-            &[(2, 2), (2, 3), (3, 2), (3, 3)],
-            2,
-            2,
-            "Fig. 3 of the paper: tandem tyre-force FRFs",
-        );
-        files.add(a.out.join("fig3.svg"), hps_report::panel_svg(&fig3)?)?;
-    }
-    for &(i, j) in &all {
-        if i <= j {
-            let g = gij(i, j, n);
-            let c = format!("{g}: tyre force per road displacement");
-            files.add(
-                a.out.join(format!("bode_{g}.svg")),
-                hps_report::bode_svg(&bode_figure(&frfs, i, j, &c))?,
-            )?;
-        }
-    }
-    for f in &frfs {
-        files.add(
-            a.out.join(format!("frf_{}.csv", file_stem(&f.label))),
-            hps_report::csv(&csv_table(f)?),
-        )?;
-    }
+    Ok(())
+}
+
+fn commit(files: io::OutputSet, out: &Path) -> Result<usize> {
     let n_files = files.len();
     files.commit().with_context(|| {
         format!(
             "--out {}: the frequency responses were not written",
-            a.out.display()
+            out.display()
         )
     })?;
+    Ok(n_files)
+}
+
+/// `frf --state-space FILE`.
+fn run_state_space(a: &Args, path: &Path) -> Result<()> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("--state-space {}: cannot read the file", path.display()))?;
+    let ss = crate::ss_file::parse_state_space(&text)
+        .with_context(|| format!("--state-space {}", path.display()))?;
+    check_band(a.from_hz, a.to_hz)?;
+    let label = path.file_stem().map_or_else(
+        || "state space".to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    );
+    let f = compute_state_space(&ss, label, a.from_hz, a.to_hz, a.points)?;
+    let caption = format!("{}: frequency responses", path.display());
+    let mut files = io::OutputSet::files();
+    let frfs = [f];
+    add_files(&mut files, &frfs, &a.out, &caption, false, |_| {
+        "frf.csv".to_string()
+    })?;
+    let n_files = commit(files, &a.out)?;
+    let r = &frfs[0].response;
+    outln!(
+        "{caption}: {} states, {} inputs, {} outputs; {} frequencies from {} to {} Hz (log grid refined near lightly damped poles); method {}",
+        ss.n_states(),
+        ss.n_inputs(),
+        ss.n_outputs(),
+        r.omega().len(),
+        a.from_hz,
+        a.to_hz,
+        r.method().name()
+    );
+    outln!("wrote {n_files} files to {}", a.out.display());
+    Ok(())
+}
+
+pub fn run(a: Args) -> Result<()> {
+    if let Some(p) = &a.state_space {
+        return run_state_space(&a, p);
+    }
+    let path = a
+        .vehicle
+        .as_ref()
+        .expect("clap requires a vehicle without --state-space");
+    let vehicle = io::read_vehicle(path)?;
+    check_band(a.from_hz, a.to_hz)?;
+    let frfs = compute(
+        &vehicle,
+        &a.designs.0,
+        a.valve,
+        a.law,
+        a.from_hz,
+        a.to_hz,
+        a.points,
+    )?;
+    let mut files = io::OutputSet::files();
+    let caption = format!("{}: tyre force per road displacement", vehicle.name);
+    add_files(&mut files, &frfs, &a.out, &caption, true, |f| {
+        format!("frf_{}.csv", file_stem(&f.label))
+    })?;
+    let n_files = commit(files, &a.out)?;
     outln!(
         "{caption}, {} frequencies from {} to {} Hz (log grid refined near lightly damped poles)",
         frfs[0].response.omega().len(),

@@ -8,6 +8,7 @@
 //! Only this crate (and the Python front end above it) touches the file
 //! system or the terminal; the numerical crates below never do.
 
+pub mod args;
 pub mod design;
 pub mod frf_cmd;
 pub mod io;
@@ -19,6 +20,7 @@ pub mod report_beyond;
 pub mod report_cmd;
 pub mod report_summary;
 pub mod simulate_cmd;
+pub mod ss_file;
 pub mod tables_cmd;
 
 use clap::{Parser, Subcommand};

@@ -2,12 +2,13 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Result};
-use hps_linear::{linearise, modes, OutputSet, ValveLinearisation};
+use anyhow::Result;
+use hps_linear::{linearise, modes, OutputSet};
 use hps_model::{Model, G};
 use serde::Serialize;
 
-use crate::design::{in_range, lim, DesignArgs};
+pub use crate::args::{ValveArg, ValveSpec};
+use crate::design::DesignArgs;
 use crate::io;
 use crate::out::outln;
 
@@ -21,7 +22,7 @@ pub struct Args {
     /// `tangent`, `harmonic:<stroke velocity amplitude, m/s>` or
     /// `harmonic-flow:<valve flow amplitude, m^3/s>`.
     #[arg(long, default_value = "stochastic")]
-    pub valve: String,
+    pub valve: ValveArg,
     /// Include every output (strut forces, strokes, body acceleration, flows, pressures),
     /// not only the tyre forces.
     #[arg(long)]
@@ -32,65 +33,6 @@ pub struct Args {
     /// Write the JSON to this file (atomically) instead of stdout.
     #[arg(long, requires = "json")]
     pub out: Option<PathBuf>,
-}
-
-/// A parsed `--valve`: the linearisation and the line that reports print for it.
-pub struct ValveSpec {
-    pub valve: ValveLinearisation,
-    pub description: String,
-}
-
-/// Parses `--valve` and, for `stochastic`, solves the fixed point at the
-/// vehicle's reference road (MODEL.md §3.4).
-pub fn parse_valve(s: &str, model: &Model) -> Result<ValveSpec> {
-    let plain = |valve: ValveLinearisation| ValveSpec {
-        description: valve.describe(),
-        valve,
-    };
-    let num = |t: &str, what: &str, range: lim::Range<f64>| -> Result<f64> {
-        match t.parse::<f64>() {
-            Ok(v) => in_range(&format!("--valve {what}"), v, range),
-            _ => bail!("--valve {what}: `{t}` is not an amplitude in {}", range.2),
-        }
-    };
-    if s == "tangent" {
-        Ok(plain(ValveLinearisation::Tangent))
-    } else if s == "stochastic" {
-        let road = hps_study::RoadSpectrum::reference(&model.vehicle)?;
-        let st = hps_study::stochastic_linearisation(
-            model,
-            &road,
-            &hps_study::StochasticSettings::default(),
-        )?;
-        if !st.converged {
-            bail!(
-                "--valve stochastic: the fixed point did not converge in {} iterations",
-                st.iterations
-            );
-        }
-        let r = &st.road;
-        let description = format!(
-            "stochastic at ISO 8608 class {}, {}-{} cycles/m, {:.0} km/h ({} fixed-point iterations): {}",
-            r.class, r.band_cycles_per_m[0], r.band_cycles_per_m[1], r.speed_kmh, st.iterations, st.valve_description
-        );
-        Ok(ValveSpec {
-            valve: st.valve,
-            description,
-        })
-    } else if let Some(v) = s.strip_prefix("harmonic:") {
-        let v_hat = num(v, "harmonic", lim::HARMONIC_VELOCITY_M_PER_S)?;
-        Ok(plain(ValveLinearisation::harmonic_stroke_velocity(
-            model, v_hat,
-        )))
-    } else if let Some(q) = s.strip_prefix("harmonic-flow:") {
-        let q = num(q, "harmonic-flow", lim::HARMONIC_FLOW_M3_PER_S)?;
-        Ok(plain(ValveLinearisation::Harmonic(vec![
-            q;
-            model.units.len()
-        ])))
-    } else {
-        bail!("--valve `{s}`: expected `stochastic`, `tangent`, `harmonic:<m/s>` or `harmonic-flow:<m^3/s>`")
-    }
 }
 
 #[derive(Serialize)]
@@ -155,9 +97,9 @@ impl Linearised {
     /// Linearises `vehicle` (with its design already applied) under the
     /// `--valve` linearisation `valve`; `all_outputs` adds every output
     /// beside the tyre forces.
-    pub fn new(vehicle: hps_model::Vehicle, valve: &str, all_outputs: bool) -> Result<Self> {
+    pub fn new(vehicle: hps_model::Vehicle, valve: ValveArg, all_outputs: bool) -> Result<Self> {
         let model = Model::new(&vehicle)?;
-        let spec = parse_valve(valve, &model)?;
+        let spec = valve.resolve(&model)?;
         let outputs = if all_outputs {
             OutputSet::all()
         } else {
@@ -235,7 +177,7 @@ impl Linearised {
 
 pub fn run(args: Args) -> Result<()> {
     let vehicle = args.design.apply(&io::read_vehicle(&args.vehicle)?)?;
-    let l = Linearised::new(vehicle, &args.valve, args.all_outputs)?;
+    let l = Linearised::new(vehicle, args.valve, args.all_outputs)?;
     if args.json {
         let text = l.export_json()?;
         match &args.out {

@@ -4,16 +4,18 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use hps_model::Vehicle;
 use hps_report::{Axis, Cell, Highlight, Mark, Series, Table, XyFigure, XySeries};
 use hps_study::{DynamicMeasure, Schedule, Sizing, SizingFront, SizingMeasures, SizingSettings};
 use serde::Serialize;
 
-use crate::design::{in_range, lim, ranged};
+use hps_road::{Band, RoadClass};
+
+use crate::args::{BandArg, BoundsMm, SpeedsKmh};
+use crate::design::{lim, ranged};
 use crate::io;
 use crate::out::outln;
-use crate::simulate_cmd::{parse_band, parse_class};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -30,16 +32,16 @@ pub struct Args {
     pub schedule: bool,
     /// Speeds of the dynamic measure, km/h.
     #[arg(long, default_value = "60,70,80,90", value_name = "LIST")]
-    pub speeds_kmh: String,
+    pub speeds_kmh: SpeedsKmh,
     /// ISO 8608 class of the road.
     #[arg(long, default_value = "A")]
-    pub class: String,
+    pub class: RoadClass,
     /// Spatial band n_min,n_max, cycles/m.
     #[arg(long = "band", default_value = "0.01,0.5", value_name = "NMIN,NMAX")]
-    pub band_cycles_per_m: String,
+    pub band_cycles_per_m: BandArg,
     /// Conductor diameter bounds lo,hi, mm.
     #[arg(long, default_value = "5,40", value_name = "LO,HI")]
-    pub bounds_mm: String,
+    pub bounds_mm: BoundsMm,
     /// Minimise the worst DLSC over the speeds (minimax) instead of the mean.
     #[arg(long)]
     pub worst: bool,
@@ -57,38 +59,20 @@ pub struct Args {
     pub json: bool,
 }
 
-fn pair(s: &str, what: &str, unit: &str) -> Result<[f64; 2]> {
-    let v: Vec<f64> = s
-        .split(',')
-        .filter_map(|t| t.trim().parse::<f64>().ok())
-        .collect();
-    if v.len() != 2
-        || s.split(',').count() != 2
-        || !(v[0].is_finite() && v[1].is_finite() && v[0] > 0.0 && v[0] < v[1])
-    {
-        bail!("{what} `{s}`: expected lo,hi with 0 < lo < hi, in {unit}");
-    }
-    for &x in &v {
-        in_range(what, x, lim::DIAMETER_MM)?;
-    }
-    Ok([v[0], v[1]])
-}
-
 /// Settings from the flags.
 pub fn settings(
-    class: &str,
-    band: &str,
-    speeds: &str,
-    bounds_mm: &str,
+    class: RoadClass,
+    band: Band,
+    speeds_kmh: &[f64],
+    bounds_mm: [f64; 2],
     worst: bool,
     reynolds: bool,
-) -> Result<SizingSettings> {
-    let speeds_kmh = crate::design::parse_speeds_kmh(speeds)?;
-    let [lo, hi] = pair(bounds_mm, "--bounds-mm", "mm")?;
+) -> SizingSettings {
+    let [lo, hi] = bounds_mm;
     let mut s = SizingSettings {
-        road_class: parse_class(class)?,
-        band: parse_band(band)?,
-        speeds_kmh,
+        road_class: class,
+        band,
+        speeds_kmh: speeds_kmh.to_vec(),
         dynamic_measure: if worst {
             DynamicMeasure::Worst
         } else {
@@ -100,7 +84,7 @@ pub fn settings(
     if !reynolds {
         s.max_reynolds = None;
     }
-    Ok(s)
+    s
 }
 
 /// The groups the sizing measures, named for texts and labels, when there
@@ -323,53 +307,107 @@ pub fn schedule_table(s: &Schedule) -> Result<Table> {
     Ok(t)
 }
 
+/// What `optimise --json` writes: the results of the drivers asked for.
 #[derive(Serialize)]
-struct Output {
-    tool: String,
-    weighted: Option<hps_study::WeightedOptimum>,
-    front: Option<SizingFront>,
-    schedule: Option<Schedule>,
+pub struct Output {
+    pub tool: String,
+    pub weighted: Option<hps_study::WeightedOptimum>,
+    pub front: Option<SizingFront>,
+    pub schedule: Option<Schedule>,
+}
+
+/// The drivers `optimise` runs: the weighted optimum at `weight` (if any),
+/// the Pareto front of `pareto` points (if any) and the semi-active
+/// schedule (if `schedule`), on one sizing so that they share the
+/// evaluations of the start grid.
+#[derive(Clone, Copy, Debug)]
+pub struct Drivers {
+    pub weight: Option<f64>,
+    pub pareto: Option<usize>,
+    pub schedule: bool,
+}
+
+impl Drivers {
+    /// The drivers of the flags: `--weight` (0.5 when neither it nor
+    /// `--pareto` is given), `--pareto`, `--schedule`.
+    pub fn from_flags(weight: Option<f64>, pareto: Option<usize>, schedule: bool) -> Self {
+        let weight = match (weight, pareto) {
+            (Some(w), _) => Some(w),
+            (None, None) => Some(0.5),
+            _ => None,
+        };
+        Drivers {
+            weight,
+            pareto,
+            schedule,
+        }
+    }
+
+    /// SCP solves the drivers take under `s` (the progress bar's length).
+    pub fn solves(&self, s: &SizingSettings) -> usize {
+        usize::from(self.weight.is_some()) * s.starts
+            + self
+                .pareto
+                .map_or(0, |n| 2 * s.starts + n.saturating_sub(2))
+            + usize::from(self.schedule) * (s.starts + s.speeds_kmh.len())
+    }
+}
+
+/// Whether the vehicle's conductors all use the laminar law (the Reynolds
+/// limit applies only then).
+pub fn laminar(vehicle: &Vehicle) -> bool {
+    vehicle
+        .conductors
+        .iter()
+        .all(|c| c.friction == hps_model::ConductorFriction::Laminar)
+}
+
+/// Runs `drivers` on the sizing of `vehicle` under `s`, reporting progress
+/// to `on_progress`: what `optimise --json` writes (the CLI and the Python
+/// package both call this).
+pub fn compute(
+    vehicle: &Vehicle,
+    s: &SizingSettings,
+    drivers: Drivers,
+    on_progress: &(dyn Fn(hps_study::SizingProgress) + Sync),
+) -> Result<Output> {
+    let sizing = Sizing::new(vehicle, s)?.with_progress(on_progress);
+    let weighted = drivers
+        .weight
+        .map(|w| sizing.optimise_weighted(w))
+        .transpose()?;
+    let front = drivers.pareto.map(|n| sizing.pareto(n)).transpose()?;
+    let schedule = drivers
+        .schedule
+        .then(|| sizing.semi_active_schedule())
+        .transpose()?;
+    Ok(Output {
+        tool: format!("hps {}", env!("CARGO_PKG_VERSION")),
+        weighted,
+        front,
+        schedule,
+    })
 }
 
 pub fn run(a: Args) -> Result<()> {
     let vehicle = a.law.apply(&io::read_vehicle(&a.vehicle)?);
-    let laminar = vehicle
-        .conductors
-        .iter()
-        .all(|c| c.friction == hps_model::ConductorFriction::Laminar);
     let s = settings(
-        &a.class,
-        &a.band_cycles_per_m,
-        &a.speeds_kmh,
-        &a.bounds_mm,
+        a.class,
+        a.band_cycles_per_m.0,
+        &a.speeds_kmh.0,
+        a.bounds_mm.0,
         a.worst,
-        !a.no_reynolds_limit && laminar,
-    )?;
-    // One sizing for every driver asked for: they share the evaluations of
-    // the start grid. Progress on stderr when it is a terminal.
-    let weight = match (a.weight, a.pareto) {
-        (Some(w), _) => Some(w),
-        (None, None) => Some(0.5),
-        _ => None,
-    };
-    let solves = usize::from(weight.is_some()) * s.starts
-        + a.pareto.map_or(0, |n| 2 * s.starts + n.saturating_sub(2))
-        + usize::from(a.schedule) * (s.starts + s.speeds_kmh.len());
-    let bar = crate::progress::Bar::new(solves, 1);
+        !a.no_reynolds_limit && laminar(&vehicle),
+    );
+    let drivers = Drivers::from_flags(a.weight, a.pareto, a.schedule);
+    // Progress on stderr when it is a terminal.
+    let bar = crate::progress::Bar::new(drivers.solves(&s), 1);
     bar.stage("sizing");
     let on_progress = |p: hps_study::SizingProgress| bar.sizing(0, p);
-    let computed = (|| -> Result<_> {
-        let sizing = Sizing::new(&vehicle, &s)?.with_progress(&on_progress);
-        let weighted = weight.map(|w| sizing.optimise_weighted(w)).transpose()?;
-        let front = a.pareto.map(|n| sizing.pareto(n)).transpose()?;
-        let schedule = a
-            .schedule
-            .then(|| sizing.semi_active_schedule())
-            .transpose()?;
-        Ok((weighted, front, schedule))
-    })();
+    let computed = compute(&vehicle, &s, drivers, &on_progress);
     bar.finish();
-    let (weighted, front, schedule) = computed?;
+    let o = computed?;
+    let (weighted, front, schedule) = (&o.weighted, &o.front, &o.schedule);
     let mut files = io::OutputSet::files();
     if let Some(f) = &front {
         files.add(
@@ -393,12 +431,6 @@ pub fn run(a: Args) -> Result<()> {
         })?;
     }
     if a.json {
-        let o = Output {
-            tool: format!("hps {}", env!("CARGO_PKG_VERSION")),
-            weighted,
-            front,
-            schedule,
-        };
         crate::out::print(&crate::io::json_text(&o)?);
         return Ok(());
     }

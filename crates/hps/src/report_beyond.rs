@@ -238,11 +238,13 @@ pub fn section(
     let mut curves: Vec<DesignFrf> = Vec::new();
     for (a, b) in paper_frfs.iter().zip(full_frfs) {
         curves.push(DesignFrf {
+            design: a.design,
             label: format!("{}, {main_law}", a.label),
             valve: a.valve.clone(),
             response: a.response.clone(),
         });
         curves.push(DesignFrf {
+            design: b.design,
             label: format!("{}, all-regime + unsteady", b.label),
             valve: b.valve,
             response: b.response,
@@ -406,8 +408,8 @@ pub fn section(
                  at the highest speed falls by a factor {:.1} at d = 20 mm and {:.1} at d = 30 mm. Use the full law for design; \
                  the paper's law only to reproduce the paper.",
                 weighted.measures.diameter_m.unwrap_or(f64::NAN) * 1e3,
-                top_speed_ratio(paper_t3, &t3, "d = 20 mm"),
-                top_speed_ratio(paper_t3, &t3, "d = 30 mm"),
+                top_speed_ratio(paper_t3, &t3, &Design::ConductorDiameter(0.020)),
+                top_speed_ratio(paper_t3, &t3, &Design::ConductorDiameter(0.030)),
             )),
         ],
     };
@@ -425,15 +427,15 @@ pub fn section(
 }
 
 /// Spectral DLSC of `design` at the highest speed, paper's law over full law.
-fn top_speed_ratio(paper: &Table3, full: &Table3, design: &str) -> f64 {
+fn top_speed_ratio(paper: &Table3, full: &Table3, design: &Design) -> f64 {
     top_speed_dlsc(paper, design) / top_speed_dlsc(full, design)
 }
 
 /// Spectral DLSC of `design` at the highest speed of `t`, % (NaN if absent).
-pub fn top_speed_dlsc(t: &Table3, design: &str) -> f64 {
+pub fn top_speed_dlsc(t: &Table3, design: &Design) -> f64 {
     t.cells
         .iter()
-        .filter(|c| c.design == design)
+        .filter(|c| c.design_value.same(design))
         .max_by(|a, b| a.speed_kmh.total_cmp(&b.speed_kmh))
         .map_or(f64::NAN, |c| c.spectral_dlsc_percent)
 }
@@ -446,7 +448,7 @@ fn dlsc_change(paper: &Table3, full: &Table3, group: Option<&str>) -> String {
         .cells
         .iter()
         .zip(&full.cells)
-        .filter(|(a, _)| a.speed_kmh == top && a.design != "unconnected")
+        .filter(|(a, _)| a.speed_kmh == top && a.design_value != Design::Unconnected)
         .map(|(a, b)| {
             format!(
                 "{} {:.2} % -> {:.2} %",

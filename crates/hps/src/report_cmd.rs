@@ -16,9 +16,9 @@ use hps_study::{
 };
 use serde::Serialize;
 
+use crate::args::ValveArg;
 use crate::frf_cmd::{self, DesignFrf};
 use crate::io;
-use crate::linearise_cmd::parse_valve;
 use crate::out::outln;
 use crate::simulate_cmd::HistorySink;
 use crate::tables_cmd::{table2_rms, table2_table, table3_rms, table3_table, CALIBRATION_NOTE};
@@ -40,6 +40,15 @@ pub struct Args {
     /// and unsteady dynamics.
     #[command(flatten)]
     pub law: crate::design::ConductorLawArgs,
+    /// Designs of the main study: `unconnected` and/or conductor diameters
+    /// in mm (default: the paper's 10,20,30,unconnected, or the vehicle as it
+    /// is when it has no conductor). The sections about the paper's designs
+    /// ((g) at 20 and 30 mm, (h)'s paper designs) keep them; with other
+    /// designs the paper's findings quoted beside the figures and tables and
+    /// the comparison of the paper's designs under two laws (g2) are left
+    /// out, with a note.
+    #[arg(long)]
+    pub designs: Option<crate::args::Designs>,
 }
 
 /// Files of the report, by relative path.
@@ -198,7 +207,7 @@ fn modal_table(
     ])?;
     for d in designs {
         let m = Model::new(&d.apply(base)?)?;
-        let spec = parse_valve("stochastic", &m)?;
+        let spec = ValveArg::Stochastic.resolve(&m)?;
         valves.insert(d.label(), spec.description.clone());
         let lin = linearise(&m, &spec.valve, OutputSet::tyre_forces_only())?;
         for md in modes(&m, &lin)? {
@@ -247,7 +256,7 @@ pub(crate) fn report_frfs(vehicle: &Vehicle, designs: &[Design]) -> Result<Vec<D
     frf_cmd::compute(
         vehicle,
         designs,
-        "stochastic",
+        ValveArg::Stochastic,
         Default::default(),
         0.1,
         30.0,
@@ -307,10 +316,12 @@ const REPORT_FRONT_POINTS: usize = 21;
 /// The sizings of sections (h) (the vehicle's own law) and (g2) (the full
 /// conductor law), both at once on a thread of their own, so that they run
 /// beside the rest of the study; progress goes to `bar`.
-type Sizings = (hps_study::SizingStudy, hps_study::SizingStudy);
+/// The full-law one only when `with_full` (section (g2) is shown).
+type Sizings = (hps_study::SizingStudy, Option<hps_study::SizingStudy>);
 
 fn start_sizings(
     base: &Vehicle,
+    with_full: bool,
     bar: &crate::progress::Bar,
 ) -> std::thread::JoinHandle<Result<Sizings>> {
     let main = (base.clone(), hps_study::SizingSettings::default());
@@ -332,7 +343,10 @@ fn start_sizings(
                 .with_progress(on)
                 .study(REPORT_WEIGHT, REPORT_FRONT_POINTS)?)
         };
-        let (a, b) = rayon::join(|| study(&main, &on_main), || study(&full, &on_full));
+        let (a, b) = rayon::join(
+            || study(&main, &on_main),
+            || with_full.then(|| study(&full, &on_full)).transpose(),
+        );
         Ok((a?, b?))
     })
 }
@@ -353,18 +367,32 @@ pub fn build(
     source: &str,
     spectral_only: bool,
     law: crate::design::ConductorLawArgs,
+    designs: Option<&[Design]>,
     bar: &crate::progress::Bar,
 ) -> Result<(Files, String)> {
     let base = law.apply(vehicle);
     let model0 = Model::new(&base)?;
     let connected = !base.conductors.is_empty();
     let grouped = !base.groups.is_empty();
-    let designs: Vec<Design> = if connected {
-        Design::paper().to_vec()
-    } else {
-        vec![Design::Unconnected]
+    let designs: Vec<Design> = match designs {
+        Some(d) => d.to_vec(),
+        None if connected => Design::paper().to_vec(),
+        None => vec![Design::Unconnected],
     };
+    // The paper's findings quoted in the texts, and (g2), hold for the
+    // paper's design set only (compared by value).
+    let paper_designs = connected
+        && designs.len() == Design::paper().len()
+        && designs.iter().zip(Design::paper()).all(|(a, b)| a.same(&b));
     let mut omitted: Vec<String> = Vec::new();
+    if connected && !paper_designs {
+        omitted.push(format!(
+            "--designs chose {} instead of the paper's d = 10, 20, 30 mm and unconnected: the paper's findings quoted beside \
+             Fig. 3 and Tables 2-3 and the comparison of the paper's designs under two conductor laws (g2) are left out; \
+             the inertance (g) and the sizing (h) still show the paper's designs.",
+            designs.iter().map(Design::label).collect::<Vec<_>>().join(", ")
+        ));
+    }
     if !connected {
         omitted.push(
             "The vehicle has no conductors: it is studied as it is (unconnected); the paper's designs d = 10, 20, 30 mm, \
@@ -397,7 +425,7 @@ pub fn build(
     let road = RoadSpectrum::reference(&base)?.summary();
     // The two sizings take most of the time: they start now and run beside
     // sections (a) to (g).
-    let sizings = sizable.then(|| start_sizings(&base, bar));
+    let sizings = sizable.then(|| start_sizings(&base, paper_designs, bar));
     bar.stage("(a)-(b) model, equilibrium and modes");
 
     // (a) Model and assumptions.
@@ -551,13 +579,13 @@ pub fn build(
         frf_blocks.push(Block::Figure {
             src: fig3,
             caption: match (connected, paper_layout) {
-                (true, true) => "G22, G23, G32, G33 for the unconnected truck and d = 10, 20, 30 mm (compare the paper's Fig. 3)".into(),
+                (true, true) if paper_designs => "G22, G23, G32, G33 for the unconnected truck and d = 10, 20, 30 mm (compare the paper's Fig. 3)".into(),
                 (false, true) => "G22, G23, G32, G33 (the panels of the paper's Fig. 3)".into(),
                 _ => format!("{names}: the {group} group's tyre forces per road displacement under its axles"),
             },
         });
     }
-    if connected && paper_layout {
+    if paper_designs && paper_layout {
         frf_blocks.push(Block::List(vec![
             "Below body bounce the connected G22 and G33 fall towards zero (the equaliser makes the truck statically determinate); the unconnected ones stay near 2e5 and 1e5 N/m.".into(),
             "Between bounce and wheel hop the connected FRFs are lower on about 2-5 Hz; near 7 Hz the curves cross, so the paper's 2-7 Hz is only roughly reproduced.".into(),
@@ -695,7 +723,7 @@ pub fn build(
         .rows
         .iter()
         .any(|r| r.axles.iter().any(|a| a.paper_kn.is_some()));
-    table_blocks.push(if connected && paper_values {
+    table_blocks.push(if paper_designs && paper_values {
         Block::Paragraph(format!(
                 "RMS difference from the paper's Table 2: {:.2} kN. The findings hold: unconnected, the intermediate axle peaks far above the rear; \
                  with d = 20 or 30 mm both peak almost equally; the front is unaffected by d. At d = 10 mm the paper's rear axle peaks above the \
@@ -720,7 +748,7 @@ pub fn build(
             Some(g) => format!("DLSC of {g}, the first of the vehicle's groups"),
         };
         table_blocks.push(Block::Table { table: t3_table, caption: format!("Table 3: {whose}, % (spectral under the stochastic linearisation; time domain: nonlinear model on a seeded road)"), csv: t3_csv, sig_digits: 4 });
-        if connected && paper_values {
+        if paper_designs && paper_values {
             table_blocks.push(Block::Paragraph(format!(
                 "RMS difference from the paper's Table 3: spectral {:.2}{} percentage points. The trends hold (DLSC rises with speed, and with d at high \
                  speed, 30 mm worst), but at d = 20-30 mm from 70 km/h our DLSC is 2-3 times the paper's, and d = 10 mm is slightly worse than \
@@ -730,7 +758,7 @@ pub fn build(
             )));
         }
     }
-    if connected && paper_values {
+    if paper_designs && paper_values {
         table_blocks.push(Block::Note("The laminar conductor law is exceeded (Re > 2300) at d = 10 mm on the bump and at d = 20-30 mm on the road from 70 km/h; at wheel-hop frequency the Womersley number is 4-12, so the quasi-steady law is itself an approximation.".into()));
     }
     sections.push(Section {
@@ -778,25 +806,36 @@ pub fn build(
     bar.stage("(g) conductor inertance");
     let t3i = if connected {
         let with_i = base.with_inertance(true);
-        let frf_i = report_frfs(
-            &with_i,
-            &[
-                Design::ConductorDiameter(0.03),
-                Design::ConductorDiameter(0.02),
-            ],
-        )?;
+        let inertance_designs = [
+            Design::ConductorDiameter(0.03),
+            Design::ConductorDiameter(0.02),
+        ];
+        let frf_i = report_frfs(&with_i, &inertance_designs)?;
+        // The curves without inertance: the main study's when it has these
+        // designs (the paper's), else computed here.
+        let own: Vec<DesignFrf>;
+        let without: Vec<&DesignFrf> = if paper_designs {
+            frfs.iter()
+                .filter(|f| {
+                    inertance_designs
+                        .iter()
+                        .any(|i| f.design.is_some_and(|d| i.same(&d)))
+                })
+                .collect()
+        } else {
+            own = report_frfs(&base, &[inertance_designs[1], inertance_designs[0]])?;
+            own.iter().collect()
+        };
         let mut pair: Vec<DesignFrf> = Vec::new();
-        for (a, b) in frfs
-            .iter()
-            .filter(|f| f.label == "d = 30 mm" || f.label == "d = 20 mm")
-            .zip(frf_i)
-        {
+        for (a, b) in without.into_iter().zip(frf_i) {
             pair.push(DesignFrf {
+                design: a.design,
                 label: format!("{} (no inertance)", a.label),
                 valve: a.valve.clone(),
                 response: a.response.clone(),
             });
             pair.push(DesignFrf {
+                design: b.design,
                 label: format!("{} with inertance", b.label),
                 valve: b.valve,
                 response: b.response,
@@ -826,7 +865,7 @@ pub fn build(
         let t3i = if grouped {
             Some(table3(
                 &with_i,
-                &designs[..3],
+                &Design::paper()[..3],
                 &Table3Settings {
                     time_domain: false,
                     ..Table3Settings::default()
@@ -874,14 +913,15 @@ pub fn build(
     bar.stage("(g2) conductor laws: tables and validity map");
     let sizings = sizings.map(join_sizings).transpose()?;
     let (main_study, full_study) = match sizings {
-        Some((a, b)) => (Some(a), Some(b)),
+        Some((a, b)) => (Some(a), b),
         None => (None, None),
     };
     let beyond = if let Some(full_study) = full_study {
         let connected_frfs: Vec<DesignFrf> = frfs
             .iter()
-            .filter(|f| f.label != "unconnected")
+            .filter(|f| f.design != Some(Design::Unconnected))
             .map(|f| DesignFrf {
+                design: f.design,
                 label: f.label.clone(),
                 valve: f.valve.clone(),
                 response: f.response.clone(),
@@ -993,9 +1033,11 @@ pub fn build(
         t2: &t2,
         t3: t3.as_ref(),
         modal: &modal,
-        kerb_lsc: statics
+        // One kerb case per design, in the designs' order.
+        kerb_lsc: designs
             .iter()
-            .map(|s| (s.design.clone(), s.tandem_lsc.clone()))
+            .zip(&statics)
+            .map(|(d, s)| (*d, s.tandem_lsc.clone()))
             .collect(),
         sizing: sized.as_ref().map(|(w, f, s, _)| (w, f, s)),
         full: beyond.as_ref(),
@@ -1105,6 +1147,7 @@ pub fn run(a: Args) -> Result<()> {
         &a.vehicle.display().to_string(),
         a.spectral_only,
         a.law,
+        a.designs.as_ref().map(|d| d.0.as_slice()),
         &bar,
     );
     bar.finish();

@@ -4,7 +4,7 @@
 //! any vehicle, not only the paper's.
 
 use hps_report::{Block, Cell, KeyFact, Section, Table};
-use hps_study::{Schedule, SizingFront, SizingMeasures, Table2, Table3, WeightedOptimum};
+use hps_study::{Design, Schedule, SizingFront, SizingMeasures, Table2, Table3, WeightedOptimum};
 
 use crate::report_beyond::{top_speed_dlsc, BeyondJson};
 
@@ -22,7 +22,7 @@ pub struct SummaryInputs<'a> {
     /// The modal table of section (b): design, mode, …, damping_ratio.
     pub modal: &'a Table,
     /// Kerb LSC per design (section b).
-    pub kerb_lsc: Vec<(String, Vec<f64>)>,
+    pub kerb_lsc: Vec<(Design, Vec<f64>)>,
     /// The sizing under the paper's law (section h).
     pub sizing: Option<(&'a WeightedOptimum, &'a SizingFront, &'a Schedule)>,
     /// The full conductor law (section g2).
@@ -258,12 +258,12 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
     let kerb_connected: Vec<f64> = inp
         .kerb_lsc
         .iter()
-        .filter(|(d, _)| d != "unconnected")
+        .filter(|(d, _)| *d != Design::Unconnected)
         .flat_map(|(_, l)| l.iter().map(|x| (x - 1.0).abs()))
         .collect();
-    let t2_row = |label: &str| inp.t2.rows.iter().find(|r| r.design == label);
-    let peaks_of = |label: &str| {
-        t2_row(label).map(|r| {
+    let t2_row = |d: &Design| inp.t2.rows.iter().find(|r| r.design_value.same(d));
+    let peaks_of = |d: &Design| {
+        t2_row(d).map(|r| {
             axles
                 .iter()
                 .map(|&i| format!("{:.1}", r.axles[i].peak_kn))
@@ -281,52 +281,60 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
                     .unwrap_or(0.0)
                     .total_cmp(&b.conductor_diameter_mm.unwrap_or(0.0))
             }),
-        peaks_of("unconnected"),
+        peaks_of(&Design::Unconnected),
     ) {
         why.push(format!(
             "Static sharing: a conductor equalises the {group}'s static loads (kerb load-sharing coefficient within {:.1e} \
              of 1 for every connected design) and evens out slow loads: over the bump the {group} axles peak at {} kN with \
              {} against {unc_peaks} kN unconnected.",
             max(&kerb_connected),
-            peaks_of(&big.design).unwrap_or_default(),
+            peaks_of(&big.design_value).unwrap_or_default(),
             big.design
         ));
     }
     if let Some(t3) = inp.t3 {
-        let mut designs: Vec<(Option<f64>, String)> = inp
+        // (diameter for the order, the design, its label for the texts and
+        // the modal table's rows).
+        let mut designs: Vec<(Option<f64>, Design, String)> = inp
             .t2
             .rows
             .iter()
-            .map(|r| (r.conductor_diameter_mm, r.design.clone()))
+            .map(|r| (r.conductor_diameter_mm, r.design_value, r.design.clone()))
             .collect();
         designs.sort_by(|a, b| a.0.unwrap_or(-1.0).total_cmp(&b.0.unwrap_or(-1.0)));
-        let connected: Vec<&(Option<f64>, String)> =
-            designs.iter().filter(|(d, _)| d.is_some()).collect();
-        let zeta: Vec<(String, f64)> = designs
+        let connected: Vec<&(Option<f64>, Design, String)> =
+            designs.iter().filter(|(d, _, _)| d.is_some()).collect();
+        let zeta: Vec<(Design, String, f64)> = designs
             .iter()
-            .filter_map(|(_, d)| anti_phase_damping(inp.modal, d, group).map(|z| (d.clone(), z)))
+            .filter_map(|(_, d, l)| {
+                anti_phase_damping(inp.modal, l, group).map(|z| (*d, l.clone(), z))
+            })
             .collect();
         let zeta_connected: Vec<f64> = connected
             .iter()
-            .filter_map(|(_, d)| zeta.iter().find(|(l, _)| l == d).map(|z| z.1))
+            .filter_map(|(_, d, _)| zeta.iter().find(|(e, _, _)| e.same(d)).map(|z| z.2))
             .collect();
         let dl_connected: Vec<f64> = connected
             .iter()
-            .map(|(_, d)| top_speed_dlsc(t3, d))
+            .map(|(_, d, _)| top_speed_dlsc(t3, d))
             .collect();
         let falls = |v: &[f64]| v.len() >= 2 && v.windows(2).all(|w| w[1] < w[0]);
         let rises = |v: &[f64]| v.len() >= 2 && v.windows(2).all(|w| w[1] > w[0]);
         let list = |v: Vec<String>| v.join(", ");
-        let unc_top = top_speed_dlsc(t3, "unconnected");
+        let unc_top = top_speed_dlsc(t3, &Design::Unconnected);
         let beats = connected
             .iter()
-            .filter(|(_, l)| top_speed_dlsc(t3, l) < unc_top)
+            .filter(|(_, d, _)| top_speed_dlsc(t3, d) < unc_top)
             .count();
         let mut text = String::from("Dynamic sharing: ");
         if !zeta.is_empty() {
             text += &format!(
                 "the damping ratio of the {group}'s anti-phase wheel hop is {} ({}); ",
-                list(zeta.iter().map(|(d, z)| format!("{d}: {z:.3}")).collect()),
+                list(
+                    zeta.iter()
+                        .map(|(_, l, z)| format!("{l}: {z:.3}"))
+                        .collect()
+                ),
                 if falls(&zeta_connected) {
                     "it falls as d grows: the conductor lets that mode push oil through the line instead of the damper valves"
                 } else {
@@ -339,7 +347,7 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
             list(
                 designs
                     .iter()
-                    .map(|(_, d)| format!("{d}: {:.2} %", top_speed_dlsc(t3, d)))
+                    .map(|(_, d, l)| format!("{l}: {:.2} %", top_speed_dlsc(t3, d)))
                     .collect()
             ),
             if rises(&dl_connected) {
@@ -348,11 +356,21 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
                 ""
             }
         );
-        text += &if beats == 0 {
-            "No connected design of the paper's set beats the unconnected truck dynamically."
-                .to_string()
+        let paper_set = designs.len() == Design::paper().len()
+            && Design::paper()
+                .iter()
+                .all(|p| designs.iter().any(|(_, d, _)| d.same(p)));
+        let set = if paper_set {
+            "the paper's"
         } else {
-            format!("{beats} connected design(s) of the paper's set beat the unconnected truck dynamically.")
+            "the study's"
+        };
+        text += &if beats == 0 {
+            format!("No connected design of {set} set beats the unconnected truck dynamically.")
+        } else {
+            format!(
+                "{beats} connected design(s) of {set} set beat the unconnected truck dynamically."
+            )
         };
         why.push(text);
     }
@@ -414,14 +432,17 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
             .t2
             .rows
             .iter()
-            .filter_map(|r| Some((r.conductor_diameter_mm?, r.design.clone())))
+            .filter_map(|r| Some((r.conductor_diameter_mm?, r.design_value, r.design.clone())))
             .max_by(|a, c| a.0.total_cmp(&c.0));
-        if let Some((_, big)) = big {
-            let (full, paper_law) = (top_speed_dlsc(&b.table3, &big), top_speed_dlsc(t3, &big));
+        if let Some((_, big_design, big)) = big {
+            let (full, paper_law) = (
+                top_speed_dlsc(&b.table3, &big_design),
+                top_speed_dlsc(t3, &big_design),
+            );
             let paper_value = t3
                 .cells
                 .iter()
-                .filter(|c| c.design == big)
+                .filter(|c| c.design_value.same(&big_design))
                 .max_by(|a, c| a.speed_kmh.total_cmp(&c.speed_kmh))
                 .and_then(|c| c.paper_dlsc_percent)
                 .map(|p| format!("; the paper: {p:.1} %"))

@@ -18,8 +18,7 @@ use hps_report::{
     Cell, Marker, MinMaxDecimator, Series, Table, TimeFigure, TimePanel, TIME_FIGURE_COLUMNS,
 };
 use hps_road::{
-    AxleInputs, Band, MeasuredRoad, RampIn, RandomRoad, RandomRoadSpec, RoadClass, RoadProfile,
-    Speed, SpeedBump,
+    AxleInputs, MeasuredRoad, RampIn, RandomRoad, RandomRoadSpec, RoadProfile, Speed, SpeedBump,
 };
 use hps_sim::{
     bump_protocol, sample_count, simulate_into, RunReport, Sample, SampleSink, SimSettings,
@@ -76,7 +75,7 @@ pub struct RoadArgs {
     pub common: Common,
     /// ISO 8608 class A–E (ignored with --profile-csv).
     #[arg(long, default_value = "A")]
-    pub class: String,
+    pub class: hps_road::RoadClass,
     /// Vehicle speed, km/h.
     #[arg(long, value_parser = ranged(lim::ROAD_SPEED_KMH))]
     pub speed_kmh: f64,
@@ -88,30 +87,13 @@ pub struct RoadArgs {
     pub distance_m: f64,
     /// Spatial band n_min,n_max, cycles/m.
     #[arg(long, default_value = "0.01,0.5", value_name = "NMIN,NMAX")]
-    pub band_cycles_per_m: String,
+    pub band_cycles_per_m: crate::args::BandArg,
     /// A measured road (`distance_m,height_m` CSV) instead of a synthetic one.
     #[arg(long)]
     pub profile_csv: Option<PathBuf>,
 }
 
 /// Parses `n_min,n_max` (cycles/m).
-pub fn parse_band(s: &str) -> Result<Band> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    let nums: Vec<f64> = parts.iter().filter_map(|p| p.parse::<f64>().ok()).collect();
-    if parts.len() != 2 || nums.len() != 2 {
-        bail!("--band-cycles-per-m `{s}`: expected two numbers n_min,n_max in cycles/m");
-    }
-    for &n in &nums {
-        in_range("--band-cycles-per-m", n, lim::BAND_CYCLES_PER_M)?;
-    }
-    Band::new(nums[0], nums[1]).with_context(|| format!("--band-cycles-per-m `{s}`"))
-}
-
-pub fn parse_class(s: &str) -> Result<RoadClass> {
-    s.parse::<RoadClass>()
-        .map_err(|e| anyhow::anyhow!("--class `{s}`: {e}"))
-}
-
 fn settings(c: &Common) -> Result<SimSettings> {
     sim_settings(c.rtol, c.sample_rate_hz)
 }
@@ -305,11 +287,9 @@ pub fn run(which: Which) -> Result<()> {
                 };
                 return run.run(&inputs, Vec::new());
             }
-            let class = parse_class(&a.class)?;
-            let band = parse_band(&a.band_cycles_per_m)?;
             let spec = RandomRoadSpec {
-                class,
-                band,
+                class: a.class,
+                band: a.band_cycles_per_m.0,
                 length: a.distance_m,
                 seed: a.seed,
             };
@@ -318,9 +298,9 @@ pub fn run(which: Which) -> Result<()> {
             let caption = format!(
                 "{}: ISO 8608 class {} ({}-{} cycles/m, seed {}) at {:.0} km/h",
                 vehicle.name,
-                class.letter(),
-                band.n_min(),
-                band.n_max(),
+                spec.class.letter(),
+                spec.band.n_min(),
+                spec.band.n_max(),
                 a.seed,
                 a.speed_kmh
             );

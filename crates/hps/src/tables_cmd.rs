@@ -5,12 +5,14 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use hps_report::{Cell, Table};
-use hps_study::{table2, table3, BumpSettings, Design, Table2, Table3, Table3Settings};
+use hps_study::{table2, table3, BumpSettings, Table2, Table3, Table3Settings};
 
-use crate::design::{check_samples, in_range, lim, parse_designs, ranged, ConductorLawArgs};
+use hps_road::{Band, RoadClass};
+
+use crate::args::{BandArg, Designs, SpeedsKmh};
+use crate::design::{check_samples, in_range, lim, ranged, ConductorLawArgs};
 use crate::io;
 use crate::out::outln;
-use crate::simulate_cmd::{parse_band, parse_class};
 
 /// The note every table carries about calibration (MODEL.md §5).
 pub const CALIBRATION_NOTE: &str =
@@ -23,7 +25,7 @@ pub struct Table2Args {
     pub vehicle: PathBuf,
     /// Designs: `unconnected` and/or conductor diameters in mm.
     #[arg(long, default_value = "10,20,30,unconnected")]
-    pub designs: String,
+    pub designs: Designs,
     #[command(flatten)]
     pub law: ConductorLawArgs,
     /// Also write the table as CSV to this file.
@@ -40,16 +42,16 @@ pub struct Table3Args {
     pub vehicle: PathBuf,
     /// Designs: `unconnected` and/or conductor diameters in mm.
     #[arg(long, default_value = "10,20,30,unconnected")]
-    pub designs: String,
+    pub designs: Designs,
     /// ISO 8608 road class A–E.
     #[arg(long, default_value = "A")]
-    pub class: String,
+    pub class: RoadClass,
     /// Spatial band n_min,n_max, cycles/m.
     #[arg(long = "band", default_value = "0.01,0.5", value_name = "NMIN,NMAX")]
-    pub band_cycles_per_m: String,
+    pub band_cycles_per_m: BandArg,
     /// Speeds, km/h.
     #[arg(long, default_value = "60,70,80,90", value_name = "LIST")]
-    pub speeds_kmh: String,
+    pub speeds_kmh: SpeedsKmh,
     /// Seed of the time-domain road (the same for every design and speed).
     #[arg(long, default_value_t = 2016)]
     pub seed: u64,
@@ -175,8 +177,7 @@ fn write_extras(
 
 pub fn run2(a: Table2Args) -> Result<()> {
     let vehicle = base(&a.vehicle, &a.law)?;
-    let designs: Vec<Design> = parse_designs(&a.designs)?;
-    let t = table2(&vehicle, &designs, &BumpSettings::default())?;
+    let t = table2(&vehicle, &a.designs.0, &BumpSettings::default())?;
     let table = table2_table(&t)?;
     outln!(
         "Table 2: peak tyre forces over a {:.0} mm x {} m bump at {} km/h (paper's values beside)",
@@ -197,15 +198,16 @@ pub fn run2(a: Table2Args) -> Result<()> {
     write_extras(&a.csv, &a.json, &table, &t)
 }
 
+/// Table 3's settings from the flags' values (checked: the distance's
+/// range and the time-domain histories' length).
 pub fn table3_settings(
-    class: &str,
-    band: &str,
-    speeds: &str,
+    class: RoadClass,
+    band: Band,
+    speeds_kmh: &[f64],
     seed: u64,
     distance_m: f64,
     spectral_only: bool,
 ) -> Result<Table3Settings> {
-    let speeds_kmh = crate::design::parse_speeds_kmh(speeds)?;
     in_range("--distance-m", distance_m, lim::DISTANCE_M)?;
     if !spectral_only {
         // The slowest speed gives the longest history (sampled at 200 Hz).
@@ -213,9 +215,9 @@ pub fn table3_settings(
         check_samples("table3 time domain", distance_m / v_min, 200.0)?;
     }
     Ok(Table3Settings {
-        class: parse_class(class)?,
-        band: parse_band(band)?,
-        speeds_kmh,
+        class,
+        band,
+        speeds_kmh: speeds_kmh.to_vec(),
         time_domain: !spectral_only,
         seed,
         length_m: distance_m,
@@ -225,16 +227,15 @@ pub fn table3_settings(
 
 pub fn run3(a: Table3Args) -> Result<()> {
     let vehicle = base(&a.vehicle, &a.law)?;
-    let designs = parse_designs(&a.designs)?;
     let settings = table3_settings(
-        &a.class,
-        &a.band_cycles_per_m,
-        &a.speeds_kmh,
+        a.class,
+        a.band_cycles_per_m.0,
+        &a.speeds_kmh.0,
         a.seed,
         a.distance_m,
         a.spectral_only,
     )?;
-    let t = table3(&vehicle, &designs, &settings)?;
+    let t = table3(&vehicle, &a.designs.0, &settings)?;
     let table = table3_table(&t)?;
     outln!(
         "Table 3: tandem DLSC on an ISO 8608 class {} road, {}-{} cycles/m, D = {} m, seed {} (spectral: stochastic valve linearisation at each speed)",

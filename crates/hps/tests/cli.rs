@@ -1,6 +1,7 @@
 //! The `hps` binary end to end: bad input gives a clear error naming the
 //! field and a non-zero exit, never a panic; good input writes what it says.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -358,4 +359,193 @@ fn linearise_json_names_the_unsteady_friction_states() {
         );
     }
     assert!(text.contains("\"q_c_MR\""));
+}
+
+// ---------------------------------------------------------------------------
+// `hps frf --state-space`: the FRF of a linear model given as JSON, against
+// a closed form (a mass-spring-damper) and against `hps frf` on the vehicle
+// whose `linearise --json` it reads; bad matrices are refused with the field
+// and the shape expected, and nothing is written.
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A CSV as its header and its columns of numbers.
+fn read_csv(p: &Path) -> (Vec<String>, BTreeMap<String, Vec<f64>>) {
+    let text = std::fs::read_to_string(p).unwrap_or_else(|_| panic!("{} missing", p.display()));
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let mut cols: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+    for l in lines {
+        for (h, x) in header.iter().zip(l.split(',')) {
+            cols.entry(h.clone()).or_default().push(x.parse().unwrap());
+        }
+    }
+    (header, cols)
+}
+
+fn assert_ok(o: &Output) {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn mass_spring_damper_matches_its_closed_form() {
+    // x = [position, velocity], u = force, y = position:
+    // G(jω) = 1 / (k − m ω² + j c ω), lightly damped (ζ = c / (2 √(k m)) = 0.053).
+    let (m, c, k) = (2.0_f64, 1.5_f64, 200.0_f64);
+    let d = tmp("ss-msd");
+    let file = d.join("msd.json");
+    std::fs::write(
+        &file,
+        format!(
+            r#"{{"A": [[0, 1], [{}, {}]], "B": [[0], [{}]], "C": [[1, 0]], "D": [[0]],
+                "state_names": ["x", "v"], "input_names": ["F"], "output_names": ["x"]}}"#,
+            -k / m,
+            -c / m,
+            1.0 / m
+        ),
+    )
+    .unwrap();
+    let out = d.join("out");
+    std::fs::remove_dir_all(&out).ok();
+    let o = hps(&["frf", "--state-space", s(&file), "--out", s(&out)]);
+    assert_ok(&o);
+    for f in ["frf.csv", "frf_matrix.svg", "bode_G11.svg"] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let (header, cols) = read_csv(&out.join("frf.csv"));
+    // No units given: the columns carry none.
+    assert_eq!(
+        header,
+        ["freq_hz", "G11_re", "G11_im", "G11_mag", "G11_phase_deg"]
+    );
+    let f_n = (k / m).sqrt() / std::f64::consts::TAU;
+    let freq = &cols["freq_hz"];
+    // The automatic grid is refined at the resonance: a point within 1e-3 of
+    // the damped frequency.
+    let f_d = f_n * (1.0 - (c / (2.0 * (k * m).sqrt())).powi(2)).sqrt();
+    assert!(freq.iter().any(|f| (f - f_d).abs() < 1e-3 * f_d));
+    for (idx, &fh) in freq.iter().enumerate() {
+        let w = std::f64::consts::TAU * fh;
+        let (re_d, im_d) = (k - m * w * w, c * w);
+        let den = re_d * re_d + im_d * im_d;
+        let (re, im) = (re_d / den, -im_d / den);
+        let mag = den.sqrt().recip();
+        let tol = 1e-9 * mag;
+        assert!((cols["G11_re"][idx] - re).abs() <= tol, "re at {fh} Hz");
+        assert!((cols["G11_im"][idx] - im).abs() <= tol, "im at {fh} Hz");
+        assert!((cols["G11_mag"][idx] - mag).abs() <= tol, "mag at {fh} Hz");
+        // Phase from 0 (below resonance) to −180° (above), unwrapped.
+        let phase = (-im_d).atan2(re_d).to_degrees();
+        assert!(
+            (cols["G11_phase_deg"][idx] - phase).abs() <= 1e-6,
+            "phase at {fh} Hz"
+        );
+    }
+}
+
+#[test]
+fn the_vehicles_linearise_json_gives_the_vehicles_frf() {
+    // Reference: `hps frf` on the vehicle for the same design (the same
+    // evaluator on the same state space; the grid is refined at the same
+    // poles, computed once from the modal analysis and once from A).
+    let d = tmp("ss-vehicle");
+    let lin = d.join("lin.json");
+    assert_ok(&hps(&[
+        "linearise",
+        &fixture(),
+        "--conductor-diameter-mm",
+        "20",
+        "--json",
+        "--out",
+        s(&lin),
+    ]));
+    let (a, b) = (d.join("a"), d.join("b"));
+    for o in [&a, &b] {
+        std::fs::remove_dir_all(o).ok();
+    }
+    assert_ok(&hps(&["frf", "--state-space", s(&lin), "--out", s(&a)]));
+    assert_ok(&hps(&[
+        "frf",
+        &fixture(),
+        "--designs",
+        "20",
+        "--out",
+        s(&b),
+    ]));
+    let (ha, ca) = read_csv(&a.join("frf.csv"));
+    let (hb, cb) = read_csv(&b.join("frf_d20mm.csv"));
+    assert_eq!(ha, hb, "the same columns, units included");
+    assert_eq!(ca["freq_hz"].len(), cb["freq_hz"].len());
+    for (x, y) in ca["freq_hz"].iter().zip(&cb["freq_hz"]) {
+        assert!((x - y).abs() <= 1e-9 * y, "{x} vs {y} Hz");
+    }
+    for g in ha.iter().filter_map(|h| h.strip_suffix("_mag_n_per_m")) {
+        let mag = &cb[&format!("{g}_mag_n_per_m")];
+        for part in ["re_n_per_m", "im_n_per_m", "mag_n_per_m"] {
+            let col = format!("{g}_{part}");
+            for (k, (x, y)) in ca[&col].iter().zip(&cb[&col]).enumerate() {
+                assert!((x - y).abs() <= 1e-9 * mag[k], "{col}[{k}]: {x} vs {y}");
+            }
+        }
+        let col = format!("{g}_phase_deg");
+        for (x, y) in ca[&col].iter().zip(&cb[&col]) {
+            assert!((x - y).abs() <= 1e-6, "{col}: {x} vs {y}");
+        }
+    }
+    // The vehicle's own figures (Fig. 3) are not made for a plain model;
+    // every output and input pair gets its Bode figure.
+    assert!(b.join("fig3.svg").is_file() && !a.join("fig3.svg").exists());
+    assert!(a.join("bode_G21.svg").is_file() && !b.join("bode_G21.svg").exists());
+}
+
+#[test]
+fn bad_state_spaces_name_the_field_and_shape_and_write_nothing() {
+    let d = tmp("ss-bad");
+    let out = d.join("out");
+    std::fs::remove_dir_all(&out).ok();
+    for (name, json, needles) in [
+        (
+            "shape",
+            r#"{"A": [[0, 1], [-4, -1]], "B": [[0], [1]], "C": [[1, 0, 0]], "D": [[0]]}"#,
+            vec!["C[0] has 3 entries; expected 2", "p x n"],
+        ),
+        (
+            "nonfinite",
+            r#"{"A": [[0, 1], [-4, null]], "B": [[0], [1]], "C": [[1, 0]], "D": [[0]]}"#,
+            vec!["A[1][1] = null: expected a finite number"],
+        ),
+        (
+            "missing",
+            r#"{"A": [[0, 1], [-4, -1]], "B": [[0], [1]], "C": [[1, 0]]}"#,
+            vec!["D is missing"],
+        ),
+        (
+            "export",
+            r#"{"state_space": {"A": [[0, 1], [-4, -1]], "B": [[0], [1]], "C": [[1, 0]], "D": [[0]], "E": [[0, 0]]}}"#,
+            vec!["state_space.E[0] has 2 entries; expected 1"],
+        ),
+    ] {
+        let f = d.join(format!("{name}.json"));
+        std::fs::write(&f, json).unwrap();
+        let o = hps(&["frf", "--state-space", s(&f), "--out", s(&out)]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{name}: {err}");
+        assert!(err.contains("--state-space"), "{name}: {err}");
+        for n in needles {
+            assert!(err.contains(n), "{name}: expected `{n}` in {err}");
+        }
+        assert!(!out.exists(), "{name}: nothing is written");
+    }
+    // A vehicle's design flags do not apply to a state space: clap's usage error.
+    let f = d.join("shape.json");
+    let o = hps(&["frf", "--state-space", s(&f), "--designs", "20"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--designs"));
 }

@@ -470,15 +470,21 @@ fn a_closed_stderr_does_not_panic() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(1));
-    // stderr a pipe whose reader has gone (EPIPE on every write).
-    let mut c = bin()
-        .args(["frf", &fixture(), "--designs", "banana"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    drop(c.stderr.take());
-    assert_eq!(c.wait().unwrap().code(), Some(1));
+    // stderr a pipe whose reader has gone (EPIPE on every write): a failed
+    // run exits 1, a usage error (clap's value parser) 2, neither panics.
+    for (args, code) in [
+        (["frf", "/nonexistent/truck.json", "--designs", "10"], 1),
+        (["frf", "/nonexistent/truck.json", "--designs", "banana"], 2),
+    ] {
+        let mut c = bin()
+            .args(args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(c.stderr.take());
+        assert_eq!(c.wait().unwrap().code(), Some(code), "{args:?}");
+    }
     // With stderr closed, no message leaks into an output file that took
     // descriptor 2.
     let d = scratch("closed-stderr");
@@ -500,18 +506,27 @@ fn a_closed_stderr_does_not_panic() {
 #[test]
 fn design_lists_must_be_non_empty_and_distinct() {
     let f = fixture();
-    for verb in ["frf", "table2", "table3"] {
+    // clap's value parser reads `--designs`: a bad list is a usage error
+    // (exit code 2) naming the flag, the value and what is wrong.
+    let usage_error = |o: &Output, needles: &[&str]| {
+        let err = stderr(o);
+        assert_eq!(o.status.code(), Some(2), "stderr: {err}");
+        for n in needles {
+            assert!(err.contains(n), "expected `{n}` in: {err}");
+        }
+    };
+    for verb in ["frf", "table2", "table3", "report"] {
         let o = hps(&[verb, &f, "--designs", ""]);
-        assert_failed(&o, &["--designs", "is empty"]);
+        usage_error(&o, &["--designs", "is empty"]);
         let o = hps(&[verb, &f, "--designs", " , "]);
-        assert_failed(&o, &["--designs", "is empty"]);
+        usage_error(&o, &["--designs", "is empty"]);
         let o = hps(&[verb, &f, "--designs", "10,10.0,1e1"]);
-        assert_failed(&o, &["--designs", "`10.0` repeats `10`", "d = 10 mm"]);
+        usage_error(&o, &["--designs", "`10.0` repeats `10`", "d = 10 mm"]);
         let o = hps(&[verb, &f, "--designs", "unconnected,20,Unconnected"]);
-        assert_failed(&o, &["`Unconnected` repeats `unconnected`"]);
+        usage_error(&o, &["`Unconnected` repeats `unconnected`"]);
         // Different numbers, the same label (resolved to 1 µm): also refused.
         let o = hps(&[verb, &f, "--designs", "20,20.0000001"]);
-        assert_failed(&o, &["repeats `20`"]);
+        usage_error(&o, &["repeats `20`"]);
     }
 }
 

@@ -173,7 +173,7 @@ fn former_unbounded_flags_are_rejected_and_write_nothing() {
                 "--out",
                 o,
             ],
-            vec!["--valve harmonic", "m/s"],
+            vec!["--valve", "harmonic = ", "m/s"],
         ),
         (
             vec!["table3", &f, "--speeds-kmh", "60,1e308", "--csv", o],

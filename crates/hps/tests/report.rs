@@ -278,3 +278,65 @@ fn walk(dir: &Path) -> Vec<PathBuf> {
     }
     out
 }
+
+/// `hps report --designs`: the main study uses the designs given, and its
+/// Table 2 is exactly what `hps table2` computes for the same designs (the
+/// reference: the table2 verb, the same library function); the sections
+/// about the paper's design set are left out with a note.
+#[test]
+fn report_designs_flag_sets_the_studys_designs() {
+    let out = tmp("designs");
+    let o = Command::new(env!("CARGO_BIN_EXE_hps"))
+        .current_dir(root())
+        .args([
+            "report",
+            "fixtures/saglam2016.json",
+            "--designs",
+            "25,unconnected",
+            "--spectral-only",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .expect("hps runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let study: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("study.json")).unwrap()).unwrap();
+    let t2 = Command::new(env!("CARGO_BIN_EXE_hps"))
+        .current_dir(root())
+        .args([
+            "table2",
+            "fixtures/saglam2016.json",
+            "--designs",
+            "25,unconnected",
+            "--json",
+            out.join("t2.json").to_str().unwrap(),
+        ])
+        .output()
+        .expect("hps runs");
+    assert!(
+        t2.status.success(),
+        "{}",
+        String::from_utf8_lossy(&t2.stderr)
+    );
+    let t2: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("t2.json")).unwrap()).unwrap();
+    // Bit-identical: the same computation on the same designs.
+    assert_eq!(study["table2"], t2);
+    let labels: Vec<&str> = study["table2"]["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["design"].as_str().unwrap())
+        .collect();
+    assert_eq!(labels, ["d = 25 mm", "unconnected"]);
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(html.contains("--designs chose d = 25 mm, unconnected"));
+    assert!(
+        !html.contains("(g2) The conductor beyond"),
+        "(g2) compares the paper's designs"
+    );
+    assert!(html.contains("(g)") && html.contains("(h)"));
+    assert!(out.join("frf/frf_d25mm.csv").is_file());
+    assert!(!out.join("frf/frf_d10mm.csv").exists());
+}

@@ -22,11 +22,20 @@ import os
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _hps
 from ._hps import HpsError
 
-__all__ = ["HpsError", "Vehicle", "StateSpace", "report", "__version__"]
+__all__ = [
+    "HpsError",
+    "Vehicle",
+    "StateSpace",
+    "ModalTable",
+    "state_space_frf",
+    "report",
+    "__version__",
+]
 __version__ = _hps.__version__
 
 _Design = Union[str, float, int]
@@ -50,6 +59,43 @@ def _join(values: Iterable[Any]) -> str:
     return ",".join(str(v) for v in values)
 
 
+class ModalTable:
+    """The modal table of ``hps linearise`` (its ``modes`` in the JSON): one
+    row per mode (a complex pair counted once), in the CLI's order.
+
+    Columns (numpy arrays): ``frequency_hz`` (undamped natural frequency,
+    Hz), ``damping_ratio`` (dimensionless), ``eigenvalue`` (complex, 1/s:
+    real part 1/s, imaginary part rad/s), and ``labels`` (the mode's name:
+    bounce, pitch, hop, group in/anti-phase hop, conductor). ``len()`` is
+    the number of modes; ``rows()`` gives the JSON's dicts back.
+    """
+
+    def __init__(self, modes: List[Dict[str, Any]]):
+        self._rows = [dict(m) for m in modes]
+        self.labels: List[str] = [m["label"] for m in modes]
+        self.frequency_hz = np.array([m["natural_frequency_hz"] for m in modes], dtype=float)
+        self.damping_ratio = np.array([m["damping_ratio"] for m in modes], dtype=float)
+        self.eigenvalue = np.array(
+            [complex(m["eigenvalue_re_per_s"], m["eigenvalue_im_rad_per_s"]) for m in modes],
+            dtype=complex,
+        )
+
+    def __len__(self) -> int:
+        return len(self.labels)
+
+    def rows(self) -> List[Dict[str, Any]]:
+        """The modes as the JSON's dicts (label, eigenvalue_re_per_s,
+        eigenvalue_im_rad_per_s, natural_frequency_hz, damping_ratio)."""
+        return [dict(r) for r in self._rows]
+
+    def __repr__(self) -> str:
+        w = max([len("mode")] + [len(l) for l in self.labels])
+        lines = [f"{'mode':<{w}}  {'frequency_hz':>12}  {'damping_ratio':>13}"]
+        for l, f, z in zip(self.labels, self.frequency_hz, self.damping_ratio):
+            lines.append(f"{l:<{w}}  {f:>12.4f}  {z:>13.4f}")
+        return "\n".join(lines)
+
+
 class StateSpace:
     """The linear model of ``hps linearise --json``.
 
@@ -60,7 +106,8 @@ class StateSpace:
 
     Attributes: ``A, B, C, D, E`` (numpy float64 arrays); ``state_names``,
     ``input_names``, ``output_names`` and the matching ``*_units``;
-    ``operating_point`` and ``modes`` (as in the JSON); ``valve_linearisation``
+    ``operating_point`` (as in the JSON); ``modes`` (a :class:`ModalTable`);
+    ``valve_linearisation``
     (the line the CLI prints); ``json`` (the whole document as a dict).
     """
 
@@ -84,8 +131,18 @@ class StateSpace:
         self.input_units = [s["unit"] for s in ss["inputs"]]
         self.output_units = [s["unit"] for s in ss["outputs"]]
         self.operating_point = doc["operating_point"]
-        self.modes = doc["modes"]
+        self.modes = ModalTable(doc["modes"])
         self.valve_linearisation = doc["valve_linearisation"]
+
+    def frf(self, freqs_hz: Sequence[float]) -> "Frf":
+        """This model's response at ``freqs_hz`` (Hz) by
+        :func:`state_space_frf`, named with its signals. For a vehicle's
+        design it equals :meth:`Vehicle.frf` where the model has no unsteady
+        conductor (those are closed with their exact impedance there)."""
+        g = state_space_frf(self.A, self.B, self.C, self.D, freqs_hz, E=self.E)
+        g.output_names, g.input_names = list(self.output_names), list(self.input_names)
+        g.valve_linearisation = self.valve_linearisation
+        return g
 
     def to_control(self):
         """The python-control ``StateSpace`` ``(A, B, C, D)`` with hps's signal names.
@@ -208,13 +265,7 @@ class Vehicle:
         raw, p, m, outs, ins, method, valve_text = _hps.frf(
             self._json, [float(x) for x in f], design, valve
         )
-        g = np.frombuffer(raw, dtype=np.complex128).reshape(p, m, len(f)).copy().view(Frf)
-        g.freqs_hz = f
-        g.output_names = outs
-        g.input_names = ins
-        g.method = method
-        g.valve_linearisation = valve_text
-        return g
+        return _frf(raw, p, m, f, outs, ins, method, valve_text)
 
     def simulate_bump(
         self,
@@ -309,6 +360,95 @@ class Vehicle:
         )
 
 
+    def optimise(
+        self,
+        weight: Optional[float] = None,
+        pareto: Optional[int] = None,
+        schedule: bool = False,
+        speeds_kmh: Union[str, Sequence[float]] = (60, 70, 80, 90),
+        road_class: str = "A",
+        band_cycles_per_m: Tuple[float, float] = (0.01, 0.5),
+        bounds_mm: Tuple[float, float] = (5, 40),
+        worst: bool = False,
+        no_reynolds_limit: bool = False,
+        conductor_friction: Optional[str] = None,
+        conductor_dynamics: Optional[str] = None,
+    ) -> Dict[str, Any]:
+        """``hps optimise --json`` as a Python object: conductor sizing on
+        clarabel. ``weight`` (0-1) gives the weighted optimum, ``pareto``
+        (2-201 points) the Pareto front of static against dynamic load
+        sharing, ``schedule`` the semi-active schedule; with neither
+        ``weight`` nor ``pareto`` the weighted optimum at 0.5 (as the CLI).
+        ``speeds_kmh`` (km/h), ``road_class`` (A-E), ``band_cycles_per_m``
+        and ``bounds_mm`` (the diameter's search interval, mm) are the CLI's
+        flags; ``worst`` minimises the worst DLSC over the speeds instead of
+        the mean; ``no_reynolds_limit`` drops the bump's Re <= 2300
+        constraint. Keys: ``tool``, ``weighted``, ``front``, ``schedule``
+        (``None`` when not asked for)."""
+        return json.loads(
+            _hps.optimise(
+                self._json,
+                conductor_friction,
+                conductor_dynamics,
+                None if weight is None else float(weight),
+                None if pareto is None else int(pareto),
+                bool(schedule),
+                road_class,
+                _join(band_cycles_per_m),
+                _join(speeds_kmh),
+                _join(bounds_mm),
+                bool(worst),
+                bool(no_reynolds_limit),
+            )
+        )
+
+
+def _frf(raw, p, m, f, outs, ins, method, valve_text) -> Frf:
+    g = np.frombuffer(raw, dtype=np.complex128).reshape(p, m, len(f)).copy().view(Frf)
+    g.freqs_hz = f
+    g.output_names = outs
+    g.input_names = ins
+    g.method = method
+    g.valve_linearisation = valve_text
+    return g
+
+
+def state_space_frf(
+    A: npt.ArrayLike,
+    B: npt.ArrayLike,
+    C: npt.ArrayLike,
+    D: npt.ArrayLike,
+    freqs_hz: Sequence[float],
+    E: Optional[npt.ArrayLike] = None,
+) -> Frf:
+    """The frequency response ``C (jwI - A)^-1 B + D + jw E`` of any state
+    space at ``freqs_hz`` (Hz, positive, increasing), complex ``[output,
+    input, frequency]``: the evaluator of ``hps frf --state-space`` (modal
+    fast path when the eigenvectors are well conditioned, Hessenberg, dense
+    LU; the chosen one checked against dense solves). ``A`` is n x n, ``B``
+    n x m, ``C`` p x n, ``D`` and ``E`` p x m; an :class:`HpsError` names a
+    matrix of the wrong shape or with a non-finite entry."""
+    mats = {}
+    for name, x in (("A", A), ("B", B), ("C", C), ("D", D), ("E", E)):
+        if x is None:
+            continue
+        a = np.ascontiguousarray(np.asarray(x, dtype=float))
+        if a.ndim != 2:
+            raise HpsError(f"{name}: expected a 2-D matrix, got {a.ndim} dimension(s) of shape {a.shape}")
+        mats[name] = a
+    n = mats["A"].shape[0]
+    m = mats["B"].shape[1]
+    p = mats["C"].shape[0]
+    f = np.asarray(freqs_hz, dtype=float).ravel()
+    raw, p, m, outs, ins, method, _ = _hps.state_space_frf(
+        n, m, p,
+        *(mats[k].tobytes() for k in "ABCD"),
+        mats["E"].tobytes() if "E" in mats else None,
+        [float(x) for x in f],
+    )
+    return _frf(raw, p, m, f, outs, ins, method, "")
+
+
 def _columns(names: List[str], raw: bytes) -> Dict[str, np.ndarray]:
     rows = np.frombuffer(raw, dtype=np.float64).reshape(-1, len(names))
     return {name: rows[:, k].copy() for k, name in enumerate(names)}
@@ -320,11 +460,13 @@ def report(
     spectral_only: bool = False,
     conductor_friction: Optional[str] = None,
     conductor_dynamics: Optional[str] = None,
+    designs: Optional[Union[str, Sequence[_Design]]] = None,
 ) -> int:
     """``hps report``: writes the whole study to the folder ``out`` (replaced
     as a whole; an existing folder must be empty or an hps report) and
     returns the number of files. ``vehicle`` is a file path or a
-    :class:`Vehicle`."""
+    :class:`Vehicle`; ``designs`` (``"unconnected"`` and/or diameters in
+    mm) is ``--designs`` (default: the paper's)."""
     if not isinstance(vehicle, Vehicle):
         vehicle = Vehicle.from_file(vehicle)
     source = vehicle.source if vehicle.source is not None else f"<Python Vehicle {vehicle.name!r}>"
@@ -335,4 +477,5 @@ def report(
         bool(spectral_only),
         conductor_friction,
         conductor_dynamics,
+        None if designs is None else _join(designs),
     )

@@ -13,6 +13,15 @@ class HpsError(ValueError):
 
 _Design = Union[str, float, int]
 
+class ModalTable:
+    labels: List[str]
+    frequency_hz: npt.NDArray[np.float64]
+    damping_ratio: npt.NDArray[np.float64]
+    eigenvalue: npt.NDArray[np.complex128]
+    def __init__(self, modes: List[Dict[str, Any]]) -> None: ...
+    def __len__(self) -> int: ...
+    def rows(self) -> List[Dict[str, Any]]: ...
+
 class StateSpace:
     json: Dict[str, Any]
     A: npt.NDArray[np.float64]
@@ -27,9 +36,10 @@ class StateSpace:
     input_units: List[str]
     output_units: List[str]
     operating_point: Dict[str, Any]
-    modes: List[Dict[str, Any]]
+    modes: ModalTable
     valve_linearisation: str
     def __init__(self, doc: Dict[str, Any]) -> None: ...
+    def frf(self, freqs_hz: Sequence[float] | npt.ArrayLike) -> Frf: ...
     def to_control(self) -> Any: ...
 
 class Frf(npt.NDArray[np.complex128]):
@@ -111,6 +121,29 @@ class Vehicle:
         conductor_friction: Optional[str] = ...,
         conductor_dynamics: Optional[str] = ...,
     ) -> Dict[str, Any]: ...
+    def optimise(
+        self,
+        weight: Optional[float] = ...,
+        pareto: Optional[int] = ...,
+        schedule: bool = ...,
+        speeds_kmh: Union[str, Sequence[float]] = ...,
+        road_class: str = ...,
+        band_cycles_per_m: Tuple[float, float] = ...,
+        bounds_mm: Tuple[float, float] = ...,
+        worst: bool = ...,
+        no_reynolds_limit: bool = ...,
+        conductor_friction: Optional[str] = ...,
+        conductor_dynamics: Optional[str] = ...,
+    ) -> Dict[str, Any]: ...
+
+def state_space_frf(
+    A: npt.ArrayLike,
+    B: npt.ArrayLike,
+    C: npt.ArrayLike,
+    D: npt.ArrayLike,
+    freqs_hz: Sequence[float] | npt.ArrayLike,
+    E: Optional[npt.ArrayLike] = ...,
+) -> Frf: ...
 
 def report(
     vehicle: Union[str, os.PathLike[str], Vehicle],
@@ -118,4 +151,5 @@ def report(
     spectral_only: bool = ...,
     conductor_friction: Optional[str] = ...,
     conductor_dynamics: Optional[str] = ...,
+    designs: Optional[Union[str, Sequence[_Design]]] = ...,
 ) -> int: ...
