@@ -59,10 +59,14 @@ impl ModalKernel {
         let u = eig.U();
         // Unit columns: the condition number then measures how close to
         // parallel the eigenvectors are, not how they happen to be scaled.
+        // (Each column's norm once: computing it per entry made this O(n³),
+        // a second at n = 1000.)
+        let norms: Vec<f64> = (0..n)
+            .map(|j| (0..n).map(|r| u[(r, j)].norm_sqr()).sum::<f64>().sqrt())
+            .collect();
         let v = Mat::from_fn(n, n, |i, j| {
-            let norm = (0..n).map(|r| u[(r, j)].norm_sqr()).sum::<f64>().sqrt();
-            if norm > 0.0 {
-                u[(i, j)] / norm
+            if norms[j] > 0.0 {
+                u[(i, j)] / norms[j]
             } else {
                 u[(i, j)]
             }
