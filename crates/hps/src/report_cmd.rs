@@ -193,11 +193,15 @@ fn strip_indices(path: &str) -> String {
     s
 }
 
+/// The modes of each design (stochastic valves at the reference road), by
+/// design, and their table.
+type DesignModes = Vec<(Design, Vec<hps_linear::Mode>)>;
+
 fn modal_table(
     designs: &[Design],
     base: &Vehicle,
     valves: &mut BTreeMap<String, String>,
-) -> Result<Table> {
+) -> Result<(Table, DesignModes)> {
     let mut t = Table::new([
         "design",
         "mode",
@@ -205,12 +209,14 @@ fn modal_table(
         "damped_frequency_hz",
         "damping_ratio",
     ])?;
+    let mut by_design = Vec::new();
     for d in designs {
         let m = Model::new(&d.apply(base)?)?;
         let spec = ValveArg::Stochastic.resolve(&m)?;
         valves.insert(d.label(), spec.description.clone());
         let lin = linearise(&m, &spec.valve, OutputSet::tyre_forces_only())?;
-        for md in modes(&m, &lin)? {
+        let ms = modes(&m, &lin)?;
+        for md in &ms {
             t.push_row(vec![
                 Cell::Text(d.label()),
                 Cell::Text(md.kind.label()),
@@ -219,8 +225,9 @@ fn modal_table(
                 Cell::Num(md.damping_ratio),
             ])?;
         }
+        by_design.push((*d, ms));
     }
-    Ok(t)
+    Ok((t, by_design))
 }
 
 fn equilibrium_table(m: &Model) -> Result<Table> {
@@ -465,7 +472,7 @@ pub fn build(
     // (b) Equilibrium and modes.
     let eq = equilibrium_table(&model0)?;
     let eq_csv = files.csv("tables/equilibrium.csv", &eq);
-    let modal = modal_table(&designs, &base, &mut valves)?;
+    let (modal, design_modes) = modal_table(&designs, &base, &mut valves)?;
     let modal_csv = files.csv("tables/modes.csv", &modal);
     let mut statics = Vec::new();
     let mut kerb = Table::new([
@@ -1032,7 +1039,7 @@ pub fn build(
         group,
         t2: &t2,
         t3: t3.as_ref(),
-        modal: &modal,
+        modes: &design_modes,
         // One kerb case per design, in the designs' order.
         kerb_lsc: designs
             .iter()

@@ -3,7 +3,7 @@
 //! every comparison is read from the computed study, so the text holds for
 //! any vehicle, not only the paper's.
 
-use hps_report::{Block, Cell, KeyFact, Section, Table};
+use hps_report::{Block, KeyFact, Section};
 use hps_study::{Design, Schedule, SizingFront, SizingMeasures, Table2, Table3, WeightedOptimum};
 
 use crate::report_beyond::{top_speed_dlsc, BeyondJson};
@@ -19,8 +19,8 @@ pub struct SummaryInputs<'a> {
     pub group: Option<(&'a str, &'a [String])>,
     pub t2: &'a Table2,
     pub t3: Option<&'a Table3>,
-    /// The modal table of section (b): design, mode, …, damping_ratio.
-    pub modal: &'a Table,
+    /// The modes of section (b), by design.
+    pub modes: &'a [(Design, Vec<hps_linear::Mode>)],
     /// Kerb LSC per design (section b).
     pub kerb_lsc: Vec<(Design, Vec<f64>)>,
     /// The sizing under the paper's law (section h).
@@ -63,20 +63,17 @@ fn max(v: &[f64]) -> f64 {
 }
 
 /// The least damping ratio of `group`'s anti-phase hop modes of `design`
-/// (modal labels name the group: `tandem anti-phase hop`).
-fn anti_phase_damping(modal: &Table, design: &str, group: &str) -> Option<f64> {
+/// (mode labels name the group: `tandem anti-phase hop`).
+fn anti_phase_damping(
+    modes: &[(Design, Vec<hps_linear::Mode>)],
+    design: &Design,
+    group: &str,
+) -> Option<f64> {
     let label = format!("{group} anti-phase");
-    let col = |name: &str| modal.headers().iter().position(|h| h == name);
-    let (d, m, z) = (col("design")?, col("mode")?, col("damping_ratio")?);
-    modal
-        .rows()
-        .iter()
-        .filter(|r| matches!(&r[d], Cell::Text(t) if t == design))
-        .filter(|r| matches!(&r[m], Cell::Text(t) if t.starts_with(&label)))
-        .filter_map(|r| match r[z] {
-            Cell::Num(v) => Some(v),
-            Cell::Text(_) => None,
-        })
+    let (_, ms) = modes.iter().find(|(d, _)| d.same(design))?;
+    ms.iter()
+        .filter(|m| m.kind.label().starts_with(&label))
+        .map(|m| m.damping_ratio)
         .reduce(f64::min)
 }
 
@@ -293,8 +290,7 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
         ));
     }
     if let Some(t3) = inp.t3 {
-        // (diameter for the order, the design, its label for the texts and
-        // the modal table's rows).
+        // (diameter for the order, the design, its label for the texts).
         let mut designs: Vec<(Option<f64>, Design, String)> = inp
             .t2
             .rows
@@ -307,7 +303,7 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
         let zeta: Vec<(Design, String, f64)> = designs
             .iter()
             .filter_map(|(_, d, l)| {
-                anti_phase_damping(inp.modal, l, group).map(|z| (*d, l.clone(), z))
+                anti_phase_damping(inp.modes, d, group).map(|z| (*d, l.clone(), z))
             })
             .collect();
         let zeta_connected: Vec<f64> = connected
