@@ -99,13 +99,21 @@ pub fn section(f: &FitResult, files: &mut Files) -> Result<Section> {
             f.reduced_chi2
         )),
         Block::KeyFacts(facts),
+    ];
+    if !f.converged {
+        blocks.push(Block::Note(format!(
+            "The fit did not converge in {} iterations: the values below are where it stopped, not a calibration.",
+            f.iterations
+        )));
+    }
+    blocks.extend([
         Block::Table {
             table: ptable,
             caption: "Fitted parameters: start, fitted value, 1 sigma from the Jacobian at the solution, bounds".into(),
             csv: pcsv,
             sig_digits: 4,
         },
-    ];
+    ]);
     let at_bound: Vec<&str> = f
         .parameters
         .iter()
