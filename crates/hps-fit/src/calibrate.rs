@@ -112,6 +112,8 @@ pub struct FitResult {
     pub converged: bool,
     /// Largest estimated relative error of a Jacobian column at the solution.
     pub jacobian_rel_error: f64,
+    /// The last trial point the model could not evaluate, if any.
+    pub last_trial_error: Option<String>,
     /// The fitted vehicle file (provenance says "fitted to …").
     #[serde(skip)]
     pub vehicle: Vehicle,
@@ -138,6 +140,12 @@ impl Calibration {
         specs: &[String],
         targets: Vec<Target>,
     ) -> Result<Calibration, FitError> {
+        if base.layout == hps_model::vehicle::Layout::Full {
+            return Err(FitError::Setup(format!(
+                "vehicle {:?} has \"layout\": \"full\": calibration handles the half vehicle only so far (its targets name axles, not wheels)",
+                base.name
+            )));
+        }
         let root: Value = serde_json::from_str(&base.to_json_string())
             .map_err(|e| FitError::Setup(format!("vehicle as JSON: {e}")))?;
         if specs.is_empty() {
@@ -359,6 +367,7 @@ impl Calibration {
                 .iter()
                 .copied()
                 .fold(0.0, f64::max),
+            last_trial_error: r.last_trial_error.clone(),
             vehicle,
         })
     }
@@ -406,14 +415,25 @@ impl Calibration {
         } else {
             String::new()
         };
+        // 1σ along the unit direction moves parameter j by σ |d_j| scaled units.
         let spread = if sigma.is_finite() {
-            if all_log && sigma > 3f64.ln() * 3.0 {
-                format!("1σ along it: more than a factor {:.0}", 27.0)
-            } else if all_log {
-                format!("1σ along it: a factor {:.3}", sigma.exp())
-            } else {
-                format!("1σ along it: {sigma:.3} scaled units")
-            }
+            let per: Vec<String> = big
+                .iter()
+                .map(|&j| {
+                    let p = &self.params[j];
+                    let s = sigma * d[j].abs();
+                    match p.scale {
+                        Scale::Log if s > 27f64.ln() => {
+                            format!("{} by more than a factor 27", p.path)
+                        }
+                        Scale::Log => format!("{} by a factor {:.3}", p.path, s.exp()),
+                        Scale::Linear => {
+                            format!("{} by {:.3e} {}", p.path, s * (p.hi - p.lo), p.unit)
+                        }
+                    }
+                })
+                .collect();
+            format!("1σ along it moves {}", per.join(", "))
         } else {
             "no target changes along it".to_string()
         };

@@ -82,12 +82,17 @@ pub enum Stop {
     DampingLimit,
     /// `max_iterations` Jacobians were used.
     MaxIterations,
+    /// Every trial step since the last accepted one failed to evaluate (the
+    /// model cannot be run there, e.g. a gas volume exhausted) until the
+    /// steps became negligible: the fit gave up against an infeasible
+    /// region, not at a minimum. Not converged.
+    TrialsFailed,
 }
 
 impl Stop {
     /// True if the iteration met one of its convergence tests.
     pub fn converged(self) -> bool {
-        !matches!(self, Stop::MaxIterations)
+        !matches!(self, Stop::MaxIterations | Stop::TrialsFailed)
     }
 }
 
@@ -164,6 +169,8 @@ pub struct LsqResult {
     /// Which variables sit on a bound at the solution (within 1e-9 of the box width).
     pub at_bound: Vec<bool>,
     pub history: Vec<Iterate>,
+    /// The last failed trial evaluation's message, if any.
+    pub last_trial_error: Option<String>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -451,6 +458,7 @@ pub fn minimise(
     let mut nu = 2.0;
     let mut stop = Stop::MaxIterations;
     let mut iterations = 0;
+    let mut last_trial_error = None;
     'outer: while iterations < s.max_iterations {
         if c <= 1e-30 {
             stop = Stop::ZeroResidual;
@@ -471,6 +479,7 @@ pub fn minimise(
         if lambda.is_nan() {
             lambda = s.initial_damping;
         }
+        let mut all_failed = true;
         loop {
             let d = lm_step(&gram, &g, &u, lo, hi, lambda)?;
             let dinf = d.iter().fold(0.0f64, |a, x| a.max(x.abs()));
@@ -491,8 +500,14 @@ pub fn minimise(
                     let cn = cost(&rn);
                     ((c - cn) / predicted, Some(rn), cn)
                 }
-                Err(_) => (f64::NEG_INFINITY, None, f64::INFINITY),
+                Err(e) => {
+                    last_trial_error = Some(e);
+                    (f64::NEG_INFINITY, None, f64::INFINITY)
+                }
             };
+            if rn.is_some() {
+                all_failed = false;
+            }
             if rho > 1e-4 && predicted > 0.0 {
                 let reduction = c - cn;
                 u = un;
@@ -518,7 +533,11 @@ pub fn minimise(
             lambda *= nu;
             nu *= 2.0;
             if dinf < s.step_tol || lambda > 1e16 {
-                stop = Stop::DampingLimit;
+                stop = if all_failed {
+                    Stop::TrialsFailed
+                } else {
+                    Stop::DampingLimit
+                };
                 break 'outer;
             }
         }
@@ -555,6 +574,7 @@ pub fn minimise(
         stop,
         at_bound,
         history,
+        last_trial_error,
     })
 }
 
@@ -600,6 +620,37 @@ mod tests {
         assert!((r.u[0] - 0.5).abs() < 1e-9, "{:?}", r.u);
         assert!((r.u[1] - 0.25).abs() < 1e-6, "{:?}", r.u);
         assert_eq!(r.at_bound, vec![true, false]);
+    }
+
+    /// The residual (u0 − 1, u1 − 1) cannot be evaluated where both
+    /// variables grow from the start (0.1, 0.2) (an infeasible quadrant),
+    /// which is where every Levenberg–Marquardt step points, while the
+    /// axis-aligned difference points stay feasible: the fit gives up and
+    /// says so (not converged), with the evaluation's message.
+    #[test]
+    fn failing_trials_are_not_a_convergence() {
+        let f = |u: &[f64]| {
+            if u[0] - 0.1 > 1e-12 && u[1] - 0.2 > 1e-12 {
+                Err("outside the model's domain".to_string())
+            } else {
+                Ok(vec![u[0] - 1.0, u[1] - 1.0])
+            }
+        };
+        let r = minimise(
+            &f,
+            &[0.1, 0.2],
+            &[-5.0; 2],
+            &[5.0; 2],
+            &LsqSettings::default(),
+        )
+        .unwrap();
+        assert_eq!(r.stop, Stop::TrialsFailed);
+        assert!(!r.stop.converged());
+        assert_eq!(
+            r.last_trial_error.as_deref(),
+            Some("outside the model's domain")
+        );
+        assert_eq!(r.u, vec![0.1, 0.2]);
     }
 
     /// The Richardson Jacobian of r = (sin u0 · e^{u1}) against the

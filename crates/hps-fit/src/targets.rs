@@ -9,8 +9,9 @@
 //! | `history` | a CSV with `time_s` (uniform from 0) and `F_t_<axle>_n`, and the road profile (`distance_m,height_m`) | tyre forces of the nonlinear run over that road at `speed_kmh` | 1 % of the axle's static tyre force |
 //! | `modes` | `{label, natural_frequency_hz, damping_ratio}` as `hps linearise --json` writes them | the linearisation's modes, matched by label (the k-th of a label to the k-th) | 2 % of the frequency, 0.02 |
 //!
-//! Each entry's residual is `weight · (predicted − observed) / σ`. Parsing
-//! takes text; reading files is the caller's.
+//! Each entry's residual is `weight · (predicted − observed) / σ`: a weight
+//! `w` acts as the standard deviation `σ / w`, in the fit and in the
+//! uncertainties reported. Parsing takes text; reading files is the caller's.
 
 use hps_frf::FrequencyGrid;
 use hps_linear::{linearise, modes, OutputSet, ValveLinearisation};
@@ -449,7 +450,10 @@ impl Target {
         };
         let doc = |data: &Option<Value>| -> Result<Value, String> {
             match (data, texts.first()) {
-                (Some(d), _) => Ok(d.clone()),
+                (Some(_), Some(_)) => {
+                    Err("gives both `data` and `file`: expected one of them".into())
+                }
+                (Some(d), None) => Ok(d.clone()),
                 (None, Some(t)) => serde_json::from_str(t).map_err(|e| format!("not JSON: {e}")),
                 (None, None) => Err("gives neither `data` nor `file`".into()),
             }
@@ -547,7 +551,8 @@ impl Target {
                 weight,
                 ..
             } => {
-                let (names, cols) = numeric_csv(&texts[0])?;
+                let (names, cols) =
+                    numeric_csv(texts.first().ok_or("the FRF CSV's text is missing")?)?;
                 let col = |n: &str| names.iter().position(|h| h == n);
                 let fi = col("freq_hz").ok_or("no `freq_hz` column (the CSV `hps frf` writes)")?;
                 let n = base.axles.len();
@@ -624,9 +629,12 @@ impl Target {
                 weight,
                 ..
             } => {
-                let (names, cols) = numeric_csv(&texts[0])?;
+                let (Some(forces), Some(road_text)) = (texts.first(), texts.get(1)) else {
+                    return Err("the history's and the road profile's texts are missing".into());
+                };
+                let (names, cols) = numeric_csv(forces)?;
                 let road =
-                    MeasuredRoad::from_csv(&texts[1]).map_err(|e| format!("road profile: {e}"))?;
+                    MeasuredRoad::from_csv(road_text).map_err(|e| format!("road profile: {e}"))?;
                 let ti = names
                     .iter()
                     .position(|h| h == "time_s")
@@ -703,7 +711,10 @@ impl Target {
                 ..
             } => {
                 let list = match (inline, texts.first()) {
-                    (Some(m), _) => m.clone(),
+                    (Some(_), Some(_)) => {
+                        return Err("gives both `modes` and `file`: expected one of them".into())
+                    }
+                    (Some(m), None) => m.clone(),
                     (None, Some(t)) => {
                         serde_json::from_str::<ModesFile>(t)
                             .map_err(|e| {

@@ -497,6 +497,26 @@ impl Model {
         let rho = vehicle.oil.density_kg_per_m3;
         let mu = vehicle.oil.viscosity_pa_s;
         let dp = design_point(vehicle);
+        // A lopsided split can leave a strut pulling (a solid axle's beam
+        // balance moves load by y_t/y_u): the gas law would then run at
+        // negative pressure. Refuse it, naming the axle's split.
+        for (ui, &f0) in dp.strut0.iter().enumerate() {
+            if f0.is_nan() || f0 <= 0.0 {
+                let st = &dp.stations[dp.unit_station[ui]];
+                let ai = vehicle
+                    .axle_index(&vehicle.units[ui].axle)
+                    .expect("validated");
+                let a = &vehicle.axles[ai];
+                return Err(VehicleError::Value {
+                    field: format!("axles[{ai}].left_load_fraction"),
+                    value: a.left_load_fraction.unwrap_or(0.5).to_string(),
+                    expected: format!(
+                        "a split of the static load that leaves every strut in compression (unit {} at wheel {} would carry {f0:.0} N)",
+                        vehicle.units[ui].name, st.name
+                    ),
+                });
+            }
+        }
         let (x_g, body_mass) = (dp.x_g, dp.body_mass);
         let axles = dp.stations;
         let units: Vec<UnitParams> = vehicle

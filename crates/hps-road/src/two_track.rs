@@ -1,25 +1,32 @@
 //! A two-track ISO 8608 road (MODEL.md §6): left and right tracks with the
-//! class's spectrum each and the cross-spectrum `ρ(n) G_d(n)`.
+//! class's spectrum each and the co-spectrum `ρ(n) G_d(n)`.
 //!
 //! The left track is exactly the single-track [`RandomRoad`] of the same
-//! spec (the same cosines, bit for bit). The right one is
+//! spec (the same cosines, bit for bit). The right one has the same
+//! amplitudes with each phase shifted by `±arccos ρ_k`,
 //!
 //! ```text
-//! Σ a_k [ρ_k cos(2π n_k x + φ_k) + √(1 − ρ_k²) cos(2π n_k x + ψ_k)]
+//! right(x) = Σ a_k cos(2π n_k x + φ_k + s_k arccos ρ_k),   s_k = ±1,
 //! ```
 //!
-//! with phases `ψ_k` independent of `φ_k` (ChaCha20 of the same seed, stream
-//! 1), which is a cosine of amplitude `a_k |ρ_k e^{iφ_k} + √(1−ρ_k²) e^{iψ_k}|`
-//! per bin, tabulated like the left. Its expected cross-spectrum with the
-//! left is exactly `ρ(n) G_d(n)`; with `ρ ≡ 1` the tracks are identical.
+//! the signs `s_k` drawn by ChaCha20 of the same seed, stream 1. Every
+//! bin's power is then exactly the class's on both tracks, and its
+//! co-spectrum (the real part of the cross-spectrum) exactly
+//! `ρ_k G_d(n_k)`; the quadrature part `±√(1 − ρ_k²) G_d` has a random sign
+//! and vanishes in expectation, as for an isotropic surface. (MODEL.md §6
+//! mixes in a second cosine of independent phase,
+//! `ρ cos(…+φ) + √(1−ρ²) cos(…+ψ)`, which gives the cross-spectrum only in
+//! expectation and each bin of the right track a random power between 0
+//! and 2× the class's, so a time-domain DLSC on it would not match the
+//! spectral one bin by bin; the phase shift keeps both exact.) With `ρ ≡ 1`
+//! the tracks are identical.
 
-use num_complex::Complex64;
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 
 use crate::coherence::Coherence;
 use crate::error::RoadError;
-use crate::random::{uniform_phase, Component, RandomRoad, RandomRoadSpec};
+use crate::random::{Component, RandomRoad, RandomRoadSpec};
 
 /// The two tracks.
 #[derive(Debug, Clone)]
@@ -50,16 +57,15 @@ impl TwoTrackRoad {
             .iter()
             .zip(&rho)
             .map(|(c, &r)| {
-                let psi = uniform_phase(&mut rng);
-                let z = Complex64::from_polar(r, c.phase)
-                    + Complex64::from_polar((1.0 - r * r).max(0.0).sqrt(), psi);
+                let sign = if rng.next_u64() >> 63 == 0 { 1.0 } else { -1.0 };
                 if r == 1.0 {
                     *c
                 } else {
                     Component {
                         wavenumber: c.wavenumber,
-                        amplitude: c.amplitude * z.norm(),
-                        phase: z.arg().rem_euclid(2.0 * std::f64::consts::PI),
+                        amplitude: c.amplitude,
+                        phase: (c.phase + sign * r.clamp(-1.0, 1.0).acos())
+                            .rem_euclid(2.0 * std::f64::consts::PI),
                     }
                 }
             })

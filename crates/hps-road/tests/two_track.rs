@@ -30,10 +30,11 @@ fn coherence_one_gives_two_identical_tracks() {
 }
 
 /// Isotropic coherence, B = 1.9 m: sample both tracks over their period
-/// 2D, take their FFTs (component k sits in bin 2k + 1), and per bin
-/// `c = Re(X_L X_R*) / |X_L|²`, which is `ρ + √(1−ρ²) cos(φ − ψ)` with
-/// independent phases: mean ρ, variance (1 − ρ²)/2. Over each band the
-/// mean of c lies within 4 standard errors of the mean of ρ(n).
+/// 2D and take their FFTs (component k sits in bin 2k + 1, an estimate that
+/// goes through the tabulation and the Hermite interpolation, not through
+/// the cosines). Per bin, the co-spectrum over the power,
+/// `Re(X_L X_R*) / |X_L|²`, is ρ(n_k) (to 1e-6: the interpolation error is
+/// below 1e-7 of the RMS height), and both tracks have the same power.
 #[test]
 fn the_sample_cross_spectrum_follows_the_isotropic_coherence() {
     let coh = Coherence::Isotropic { track_m: 1.9 };
@@ -52,33 +53,20 @@ fn the_sample_cross_spectrum_follows_the_isotropic_coherence() {
     fft.process(&mut r);
     let k_lo = (0.01 * s.length - 0.5).ceil() as usize;
     let k_hi = (0.5 * s.length - 0.5).floor() as usize;
-    let mut checked = 0;
-    for (lo, hi) in [(0.01, 0.05), (0.05, 0.1), (0.1, 0.2), (0.2, 0.5)] {
-        let (mut sum_c, mut sum_rho, mut sum_var, mut m) = (0.0, 0.0, 0.0, 0.0);
-        for k in k_lo..=k_hi {
-            let nk = (k as f64 + 0.5) / s.length;
-            if nk < lo || nk >= hi {
-                continue;
-            }
-            let j = 2 * k + 1;
-            let c = (l[j] * r[j].conj()).re / l[j].norm_sqr();
-            let rho = coh.at(nk);
-            sum_c += c;
-            sum_rho += rho;
-            sum_var += 0.5 * (1.0 - rho * rho);
-            m += 1.0;
-        }
-        let se = (sum_var / m).sqrt() / m.sqrt();
-        let (mean_c, mean_rho) = (sum_c / m, sum_rho / m);
-        assert!(
-            (mean_c - mean_rho).abs() < 4.0 * se + 1e-9,
-            "band {lo}-{hi}: {mean_c} vs {mean_rho} (se {se})"
-        );
-        checked += 1;
+    let (mut worst, mut worst_power, mut quad) = (0.0f64, 0.0f64, 0.0f64);
+    for k in k_lo..=k_hi {
+        let nk = (k as f64 + 0.5) / s.length;
+        let j = 2 * k + 1;
+        let cross = l[j] * r[j].conj() / l[j].norm_sqr();
+        worst = worst.max((cross.re - coh.at(nk)).abs());
+        worst_power = worst_power.max((r[j].norm_sqr() / l[j].norm_sqr() - 1.0).abs());
+        quad += cross.im;
     }
-    assert_eq!(checked, 4);
-    // The right track has the class's spectrum too: equal mean squares
-    // within the sampling error of the ρ-mixing (a few per cent here).
-    let ratio = two.right.mean_square() / two.left.mean_square();
-    assert!((ratio - 1.0).abs() < 0.1, "{ratio}");
+    assert!(worst < 1e-6, "co-spectrum off by {worst}");
+    assert!(worst_power < 1e-6, "power ratio off by {worst_power}");
+    // The quadrature part's random signs average out: |mean| within 4
+    // standard errors of 0 (each term is ±√(1 − ρ²) ≤ 1).
+    let m = (k_hi - k_lo + 1) as f64;
+    assert!((quad / m).abs() < 4.0 / m.sqrt(), "{}", quad / m);
+    assert!((two.right.mean_square() / two.left.mean_square() - 1.0).abs() < 1e-12);
 }

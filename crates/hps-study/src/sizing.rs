@@ -143,6 +143,10 @@ pub enum SizingError {
         lo: f64,
         hi: f64,
     },
+    /// The sizing measures axle groups of the half vehicle; a full-layout
+    /// vehicle's groups name wheels (MODEL.md §6), which it does not handle yet.
+    #[error("vehicle {vehicle:?} has \"layout\": \"full\": the conductor sizing handles the half vehicle only so far")]
+    FullLayout { vehicle: String },
     /// The kerb of [`StaticMeasure::KerbLsc`] names no axle of the vehicle.
     #[error("static_measure.axle = {axle:?}: expected the name of an axle of the vehicle")]
     UnknownAxle { axle: String },
@@ -1702,6 +1706,11 @@ impl<'a> Sizing<'a> {
     /// # Errors
     /// Invalid settings for `base` (see [`SizingSettings::validate`]).
     pub fn new(base: &'a Vehicle, settings: &'a SizingSettings) -> Result<Self, SizingError> {
+        if base.layout == hps_model::vehicle::Layout::Full {
+            return Err(SizingError::FullLayout {
+                vehicle: base.name.clone(),
+            });
+        }
         settings.validate(base)?;
         Ok(Sizing {
             base,

@@ -242,3 +242,20 @@ fn a_lateral_cg_offset_balances_forces_and_moments() {
         - m.body_mass * G * m.y_g;
     assert!(moment.abs() <= 1e-9 * weight, "roll moment {moment} N m");
 }
+
+/// A split that leaves a strut pulling is refused, naming the field: the
+/// fixture's front axle (tyre track 2.0 m, unit track 1.1 m, 7000 kg, 700 kg
+/// axle) has a right strut load `½[(L − m g) − (y_t/y_u)(2f − 1) L]`, which
+/// is negative from f = 0.7475 (by hand: 6300 kg = (2.0/1.1)(2f − 1) 7000 kg).
+#[test]
+fn a_split_that_leaves_a_strut_pulling_is_refused() {
+    let mut v = fixture("saglam2016-full.json").unconnected();
+    v.axles[0].left_load_fraction = Some(0.74);
+    assert!(Model::new(&v).is_ok());
+    v.axles[0].left_load_fraction = Some(0.76);
+    let e = Model::new(&v).unwrap_err().to_string();
+    assert!(
+        e.contains("axles[0].left_load_fraction") && e.contains("FR"),
+        "{e}"
+    );
+}

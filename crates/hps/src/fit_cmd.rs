@@ -389,7 +389,16 @@ pub fn run(a: Args) -> Result<()> {
         }
     }
     if !result.converged {
-        bail!("the fit did not converge in {} iterations (raise --max-iterations); no file was written", result.iterations);
+        bail!(
+            "the fit did not converge ({:?} after {} iterations{}); no file was written",
+            result.stop,
+            result.iterations,
+            result
+                .last_trial_error
+                .as_ref()
+                .map(|e| format!("; the last trial point failed: {e}"))
+                .unwrap_or_default()
+        );
     }
     let mut set = io::OutputSet::files();
     if let Some(p) = &a.json {
