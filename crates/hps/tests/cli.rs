@@ -549,3 +549,56 @@ fn bad_state_spaces_name_the_field_and_shape_and_write_nothing() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--designs"));
 }
+
+const FULL: &str = include_str!("../../../fixtures/saglam2016-full.json");
+
+/// Full-layout files (MODEL.md §6): a unit on a wheel station that does not
+/// exist, two units on one station, a conductor joining a unit to itself,
+/// negative track widths and inertias, full-layout fields in a half-layout
+/// file, and a load split that leaves a strut pulling: each an error naming
+/// the field and the value, exit 1, no panic.
+#[test]
+fn bad_full_vehicle_files_fail_with_the_field_named() {
+    // The first right-hand unit moved to an axle that does not exist.
+    expect_failure(
+        &FULL.replacen(
+            "\"axle\": \"F\",\n      \"side\": \"right\"",
+            "\"axle\": \"X\",\n      \"side\": \"right\"",
+            1,
+        ),
+        "units[1].axle = X",
+    );
+    // Two units on FL (FR left without one).
+    expect_failure(
+        &FULL.replacen("\"side\": \"right\"", "\"side\": \"left\"", 1),
+        "units[1].axle = F: expected a wheel station (axle and side) that no other unit carries",
+    );
+    expect_failure(
+        &FULL.replacen("\"to\": \"RL\"", "\"to\": \"ML\"", 1),
+        "conductors[0].to = ML: expected a unit other than `from`",
+    );
+    expect_failure(
+        &FULL.replacen("\"tyre_track_m\": 2.0", "\"tyre_track_m\": -2.0", 1),
+        "axles[0].tyre_track_m = -2",
+    );
+    expect_failure(
+        &FULL.replacen(
+            "\"roll_inertia_kg_m2\": 25000.0",
+            "\"roll_inertia_kg_m2\": -1",
+            1,
+        ),
+        "body.roll_inertia_kg_m2 = -1",
+    );
+    expect_failure(
+        &PAPER.replacen("\"tyre\": {", "\"unit_track_m\": 1.1,\n \"tyre\": {", 1),
+        "axles[0].unit_track_m = (given): expected no such field in a half-layout file",
+    );
+    expect_failure(
+        &FULL.replacen(
+            "\"unit_track_m\": 1.1,",
+            "\"unit_track_m\": 1.1,\n \"left_load_fraction\": 0.9,",
+            1,
+        ),
+        "axles[0].left_load_fraction = 0.9",
+    );
+}
