@@ -791,12 +791,23 @@ impl Vehicle {
                     && a.len() > 1
                     && (a.ends_with('L') || a.ends_with('R'))
                     && self.axle_index(&a[..a.len() - 1]).is_some();
-                if (self.axle_index(a).is_none() && !station) || g.axles[..k].contains(a) {
+                // A wheel and its axle in one group would count the wheel twice.
+                let overlaps = full
+                    && g.axles[..k].iter().any(|b| {
+                        (station && *b == a[..a.len() - 1])
+                            || (self.axle_index(a).is_some()
+                                && b.len() == a.len() + 1
+                                && b.starts_with(a.as_str()))
+                    });
+                if (self.axle_index(a).is_none() && !station)
+                    || g.axles[..k].contains(a)
+                    || overlaps
+                {
                     return Err(bad(
                         format!("groups[{i}].axles[{k}]"),
                         a,
                         if full {
-                            "the name of an axle in `axles` or of a wheel station (axle name + L or R), once"
+                            "the name of an axle in `axles` or of a wheel station (axle name + L or R), each wheel once"
                         } else {
                             "the name of an axle in `axles`, once"
                         },

@@ -186,9 +186,10 @@ pub fn bump_peaks(
 
 /// The peak of a sampled history: the largest sample, refined by the
 /// vertex of the parabola through it and its two neighbours (uniform
-/// samples). The vertex is a smooth function of the history where the
-/// largest sample is not (it jumps between samples as parameters change),
-/// so a calibration can differentiate it; for a peak of angular frequency
+/// samples). The vertex is continuous in the history where the largest
+/// sample is not (that jumps between samples as parameters change; the
+/// vertex's slope changes only by O(Δt³) there), so a calibration can
+/// differentiate it; for a peak of angular frequency
 /// ω sampled every Δt it is off by O((ωΔt)⁴) instead of the raw sample's
 /// O((ωΔt)²).
 pub fn refined_peak(time: &[f64], f: &[f64]) -> (f64, f64) {

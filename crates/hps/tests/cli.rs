@@ -601,4 +601,9 @@ fn bad_full_vehicle_files_fail_with_the_field_named() {
         ),
         "axles[0].left_load_fraction = 0.9",
     );
+    // A group naming a wheel and its axle counts that wheel twice.
+    expect_failure(
+        &FULL.replacen("\"ML\",\n        \"RL\"", "\"ML\",\n        \"M\"", 1),
+        "groups[1].axles[1] = M",
+    );
 }
