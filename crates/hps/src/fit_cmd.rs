@@ -58,9 +58,17 @@ pub const PAPER_FREE: [&str; 5] = [
     "axles[*].tyre.damping_n_s_per_m=0,3000",
 ];
 
+/// A target as read from its file: its name, specification and the text
+/// of the files it names, ready to compile against a vehicle.
+pub struct TargetSource {
+    pub name: String,
+    pub spec: TargetSpec,
+    pub texts: Vec<String>,
+}
+
 /// Reads the target files: their specifications, names and the text of
 /// the files they name (relative to the target file).
-pub fn read_targets(paths: &[PathBuf], base: &Vehicle) -> Result<Vec<Target>> {
+pub fn read_targets(paths: &[PathBuf]) -> Result<Vec<TargetSource>> {
     let mut out = Vec::new();
     for path in paths {
         let text = std::fs::read_to_string(path)
@@ -111,10 +119,18 @@ pub fn read_targets(paths: &[PathBuf], base: &Vehicle) -> Result<Vec<Target>> {
                         .with_context(|| format!("target {name}: cannot read {}", p.display()))
                 })
                 .collect::<Result<Vec<_>>>()?;
-            out.push(Target::new(&name, &spec, &texts, base)?);
+            out.push(TargetSource { name, spec, texts });
         }
     }
     Ok(out)
+}
+
+/// Compiles the targets read by [`read_targets`] against `base`.
+pub fn compile_targets(sources: &[TargetSource], base: &Vehicle) -> Result<Vec<Target>> {
+    sources
+        .iter()
+        .map(|t| Ok(Target::new(&t.name, &t.spec, &t.texts, base)?))
+        .collect()
 }
 
 /// The paper's Tables 2 and 3 as targets for `base` (what
@@ -299,12 +315,13 @@ pub fn run(a: Args) -> Result<()> {
     let file = io::read_vehicle(&a.vehicle)?;
     crate::design::half_layout_only(&file, "fit")?;
     let vehicle_name = a.vehicle.display().to_string();
+    let sources = read_targets(&a.targets)?;
     let mut choices = Vec::new();
-    let (base, result) = if a.each_conductor_law {
+    let result = if a.each_conductor_law {
         if file.conductors.is_empty() {
             bail!("--each-conductor-law: the vehicle has no conductor");
         }
-        let mut best: Option<(Vehicle, FitResult)> = None;
+        let mut fits = Vec::new();
         for f in [FrictionArg::Laminar, FrictionArg::AllRegime] {
             for d in [
                 DynamicsArg::QuasiSteady,
@@ -318,9 +335,13 @@ pub fn run(a: Args) -> Result<()> {
                 };
                 let base = law.apply(&file);
                 let (fname, dname) = law_name(f, d);
-                let targets = read_targets(&a.targets, &base)?;
-                let r = fit(&base, &a.free, targets, a.max_iterations)
-                    .with_context(|| format!("conductor law {fname}, {dname}"))?;
+                let r = fit(
+                    &base,
+                    &a.free,
+                    compile_targets(&sources, &base)?,
+                    a.max_iterations,
+                )
+                .with_context(|| format!("conductor law {fname}, {dname}"))?;
                 outln!(
                     "conductor law {fname}, {dname}: cost {:.4} ({})",
                     r.cost_fitted,
@@ -336,19 +357,20 @@ pub fn run(a: Args) -> Result<()> {
                     cost_fitted: r.cost_fitted,
                     converged: r.converged,
                 });
-                if best
-                    .as_ref()
-                    .is_none_or(|b| r.cost_fitted < b.1.cost_fitted)
-                {
-                    best = Some((base, r));
-                }
+                fits.push(r);
             }
         }
-        let best = best.expect("six laws fitted");
-        let c = choices
-            .iter()
-            .min_by(|x, y| x.cost_fitted.total_cmp(&y.cost_fitted))
-            .expect("choices");
+        // A converged fit beats any that did not converge; then the lowest
+        // cost; the first of equals (the order above) is kept.
+        let best = (0..choices.len())
+            .min_by(|&x, &y| {
+                let (a, b) = (&choices[x], &choices[y]);
+                b.converged
+                    .cmp(&a.converged)
+                    .then(a.cost_fitted.total_cmp(&b.cost_fitted))
+            })
+            .expect("six laws fitted");
+        let c = &choices[best];
         outln!(
             "best conductor law: {}, {}",
             c.conductor_friction,
@@ -356,11 +378,13 @@ pub fn run(a: Args) -> Result<()> {
         );
         let ties: Vec<String> = choices
             .iter()
-            .filter(|x| {
-                !std::ptr::eq(*x, c)
+            .enumerate()
+            .filter(|(k, x)| {
+                *k != best
+                    && x.converged == c.converged
                     && (x.cost_fitted - c.cost_fitted).abs() <= 1e-6 * c.cost_fitted.max(1e-9)
             })
-            .map(|x| format!("{}, {}", x.conductor_friction, x.conductor_dynamics))
+            .map(|(_, x)| format!("{}, {}", x.conductor_friction, x.conductor_dynamics))
             .collect();
         if !ties.is_empty() {
             outln!(
@@ -369,14 +393,16 @@ pub fn run(a: Args) -> Result<()> {
                 if ties.len() == 1 { "s" } else { "" }
             );
         }
-        best
+        fits.swap_remove(best)
     } else {
         let base = a.law.apply(&file);
-        let targets = read_targets(&a.targets, &base)?;
-        let r = fit(&base, &a.free, targets, a.max_iterations)?;
-        (base, r)
+        fit(
+            &base,
+            &a.free,
+            compile_targets(&sources, &base)?,
+            a.max_iterations,
+        )?
     };
-    let _ = base;
     outln!(
         "Fit of {} ({} parameters)",
         vehicle_name,
