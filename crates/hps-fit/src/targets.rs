@@ -18,10 +18,7 @@ use hps_linear::{linearise, modes, OutputSet, ValveLinearisation};
 use hps_model::{Model, Vehicle};
 use hps_road::{AxleInputs, Band, MeasuredRoad, RoadClass, Speed};
 use hps_sim::{simulate, SimSettings};
-use hps_study::{
-    stochastic_linearisation, table3_cell, BumpSettings, Design, ExactModel, RoadSpectrum,
-    StochasticSettings, Table3Settings,
-};
+use hps_study::{table3_cell, BumpSettings, Design, ExactModel, Table3Settings};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -346,31 +343,12 @@ fn numeric_csv(text: &str) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
     Ok((names, cols))
 }
 
-/// The name hps gives the transfer function from road input `j` to tyre
-/// force `i` (1-based) of an `n`-axle vehicle (as `hps frf`'s CSV).
-fn transfer_name(i: usize, j: usize, n: usize) -> String {
-    if n <= 9 {
-        format!("G{i}{j}")
-    } else {
-        format!("G{i}_{j}")
-    }
-}
-
 fn valve_of(model: &Model, valve: ValveSpec) -> Result<ValveLinearisation, String> {
     match valve {
         ValveSpec::Tangent => Ok(ValveLinearisation::Tangent),
-        ValveSpec::Stochastic => {
-            let road = RoadSpectrum::reference(&model.vehicle).map_err(|e| e.to_string())?;
-            let st = stochastic_linearisation(model, &road, &StochasticSettings::default())
-                .map_err(|e| e.to_string())?;
-            if !st.converged {
-                return Err(format!(
-                    "the stochastic valve linearisation did not converge in {} iterations",
-                    st.iterations
-                ));
-            }
-            Ok(st.valve)
-        }
+        ValveSpec::Stochastic => hps_study::reference_stochastic_linearisation(model)
+            .map(|st| st.valve)
+            .map_err(|e| e.to_string()),
     }
 }
 
@@ -559,7 +537,7 @@ impl Target {
                 let mut channels = Vec::new();
                 for i in 1..=n {
                     for j in 1..=n {
-                        let g = transfer_name(i, j, n);
+                        let g = hps_frf::transfer_name(i, j, n);
                         let wanted = columns.as_ref().is_none_or(|c| c.contains(&g));
                         if wanted && col(&format!("{g}_mag_n_per_m")).is_some() {
                             channels.push((i - 1, j - 1, g));
@@ -786,11 +764,10 @@ impl Target {
         let e = |x: hps_study::StudyError| x.to_string();
         match &self.eval {
             Eval::Table2 { settings, rows } => {
-                let mut out = Vec::new();
                 let peaks = rows
                     .par_iter()
                     .map(|(d, idx)| {
-                        let m = Model::new(&d.apply(v).map_err(e)?).map_err(|x| x.to_string())?;
+                        let m = designed(v, &Some(*d))?;
                         let row = hps_study::bump_peaks(&m, d, settings).map_err(e)?;
                         Ok(idx
                             .iter()
@@ -798,13 +775,12 @@ impl Target {
                             .collect::<Vec<_>>())
                     })
                     .collect::<Result<Vec<_>, String>>()?;
-                peaks.into_iter().for_each(|p| out.extend(p));
-                Ok(out)
+                Ok(peaks.concat())
             }
             Eval::Table3 { settings, cells } => cells
                 .par_iter()
                 .map(|(d, speed)| {
-                    let m = Model::new(&d.apply(v).map_err(e)?).map_err(|x| x.to_string())?;
+                    let m = designed(v, &Some(*d))?;
                     let c = table3_cell(&m, d, *speed, settings).map_err(e)?;
                     if !c.stochastic_converged {
                         return Err(format!(

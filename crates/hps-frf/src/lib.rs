@@ -52,7 +52,7 @@ pub use error::{FrfError, GridError};
 pub use evaluator::{FrfEvaluator, FrfMethod, FrfOptions, FrfScratch, Rejection, Verification};
 pub use grid::FrequencyGrid;
 pub use ports::{Port, PortClosure, PortDelta};
-pub use response::{unwrap_phase_deg, FrequencyResponse};
+pub use response::{transfer_name, unwrap_phase_deg, FrequencyResponse};
 
 use condest::{inverse_norm1_estimate, norm1_real};
 use dense::DenseKernel;

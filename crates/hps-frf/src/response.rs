@@ -186,6 +186,19 @@ fn principal_deg(x: f64) -> f64 {
     }
 }
 
+/// The name of the transfer function from input `j` to output `i`
+/// (1-based) of an `n`-input (or output) matrix, as hps names a vehicle's
+/// `G_ij` (tyre force per road input): `G23` while every index has one
+/// digit, `G2_11` from ten on, so that no two names coincide (`G111` could
+/// be G1,11 or G11,1).
+pub fn transfer_name(i: usize, j: usize, n: usize) -> String {
+    if n <= 9 {
+        format!("G{i}{j}")
+    } else {
+        format!("G{i}_{j}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

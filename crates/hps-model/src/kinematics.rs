@@ -139,8 +139,9 @@ impl Kinematics {
                 .expect("validated full layout"),
         ];
         let mut vertical_mass = vec![body_mass, 0.0, 0.0];
-        // Per station: the wheel-side row at lateral position y (unit or tyre).
-        let mut wheel_side: Vec<Box<dyn Fn(f64) -> Row>> = Vec::new();
+        // Per station: the heave coordinate of its wheel side, and the roll
+        // coordinate of a solid axle (a point at y moves by heave + y roll).
+        let mut wheel_side: Vec<(usize, Option<usize>)> = Vec::new();
         let mut springs = Vec::new();
         let mut arb_independent = Vec::new();
         for (ai, a) in vehicle.axles.iter().enumerate() {
@@ -150,9 +151,7 @@ impl Kinematics {
                     coords.extend([Coordinate::AxleHeave(ai), Coordinate::AxleRoll(ai)]);
                     inertia.extend([a.unsprung_mass_kg, a.roll_inertia_kg_m2.expect("validated")]);
                     vertical_mass.extend([a.unsprung_mass_kg, 0.0]);
-                    for _ in 0..2 {
-                        wheel_side.push(Box::new(move |y| vec![(k0, 1.0), (k0 + 1, y)]));
-                    }
+                    wheel_side.extend([(k0, Some(k0 + 1)); 2]);
                     if let Some(k) = a.anti_roll_bar_n_m_per_rad.filter(|k| *k > 0.0) {
                         springs.push((vec![(2, 1.0), (k0 + 1, -1.0)], k));
                     }
@@ -170,14 +169,19 @@ impl Kinematics {
                     ]);
                     inertia.extend([a.unsprung_mass_kg; 2]);
                     vertical_mass.extend([a.unsprung_mass_kg; 2]);
-                    wheel_side.push(Box::new(move |_| vec![(k0, 1.0)]));
-                    wheel_side.push(Box::new(move |_| vec![(k0 + 1, 1.0)]));
+                    wheel_side.extend([(k0, None), (k0 + 1, None)]);
                     if let Some(k) = a.anti_roll_bar_n_m_per_rad.filter(|k| *k > 0.0) {
                         arb_independent.push((ai, k));
                     }
                 }
             }
         }
+        let at = |st: usize, y: f64| -> Row {
+            let (heave, roll) = wheel_side[st];
+            let mut row = vec![(heave, 1.0)];
+            row.extend(roll.map(|r| (r, y)));
+            row
+        };
         let side_y = |st: usize, track: f64| {
             if st % 2 == 0 {
                 0.5 * track
@@ -190,17 +194,17 @@ impl Kinematics {
             .map(|&st| {
                 let a = &vehicle.axles[st / 2];
                 let y = side_y(st, a.unit_track_m.expect("validated"));
-                let mut row = wheel_side[st](y);
+                let mut row = at(st, y);
                 row.extend([(0, -1.0), (1, -(x_g - a.position_m)), (2, -(y - y_g))]);
                 row
             })
             .collect();
         let tyre: Vec<Row> = (0..wheel_side.len())
             .map(|st| {
-                wheel_side[st](side_y(
+                at(
                     st,
-                    vehicle.axles[st / 2].tyre_track_m.expect("validated"),
-                ))
+                    side_y(st, vehicle.axles[st / 2].tyre_track_m.expect("validated")),
+                )
             })
             .collect();
         for (ai, k) in arb_independent {

@@ -55,6 +55,10 @@ pub enum StudyError {
     /// The linear time-domain integration failed.
     #[error("linear integration: {0}")]
     Integrator(String),
+    /// The stochastic fixed point at the reference road did not converge,
+    /// so there is no valve linearisation to use.
+    #[error("the stochastic valve linearisation did not converge in {iterations} fixed-point iterations")]
+    StochasticNotConverged { iterations: usize },
 }
 
 pub(crate) fn positive(

@@ -44,8 +44,8 @@ pub use spectral::{
     spectral_load_sharing, SpectralAxle, SpectralGroup, SpectralLoadSharing, ValveChoice,
 };
 pub use stochastic::{
-    stochastic_linearisation, valve_flow_sigma, StochasticIterate, StochasticLinearisation,
-    StochasticSettings,
+    reference_stochastic_linearisation, stochastic_linearisation, valve_flow_sigma,
+    StochasticIterate, StochasticLinearisation, StochasticSettings,
 };
 pub use tables::{
     bump_peaks, has_paper_layout, paper_table3, table2, table3, table3_cell, BumpSettings, Table2,

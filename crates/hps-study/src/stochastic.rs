@@ -207,6 +207,26 @@ fn needs_conductor_sigma(model: &Model) -> bool {
         .any(|c| c.law.friction != hps_model::ConductorFriction::Laminar)
 }
 
+/// The stochastic linearisation at the vehicle's own reference road (the
+/// valve linearisation of `--valve stochastic` and of fit targets), with
+/// the default settings; a fixed point that did not converge is an error.
+///
+/// # Errors
+/// An invalid reference road, those of [`stochastic_linearisation`], or
+/// [`StudyError::StochasticNotConverged`].
+pub fn reference_stochastic_linearisation(
+    model: &Model,
+) -> Result<StochasticLinearisation, StudyError> {
+    let road = RoadSpectrum::reference(&model.vehicle)?;
+    let st = stochastic_linearisation(model, &road, &StochasticSettings::default())?;
+    if !st.converged {
+        return Err(StudyError::StochasticNotConverged {
+            iterations: st.iterations,
+        });
+    }
+    Ok(st)
+}
+
 /// Solves the stochastic valve linearisation of `model` at `road` (see the
 /// module docs).
 ///

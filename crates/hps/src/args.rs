@@ -11,7 +11,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use anyhow::{bail, Result};
+use anyhow::{Context, Result};
 use hps_linear::ValveLinearisation;
 use hps_model::Model;
 use hps_road::Band;
@@ -262,18 +262,8 @@ impl ValveArg {
                 ])))
             }
             ValveArg::Stochastic => {
-                let road = hps_study::RoadSpectrum::reference(&model.vehicle)?;
-                let st = hps_study::stochastic_linearisation(
-                    model,
-                    &road,
-                    &hps_study::StochasticSettings::default(),
-                )?;
-                if !st.converged {
-                    bail!(
-                        "--valve stochastic: the fixed point did not converge in {} iterations",
-                        st.iterations
-                    );
-                }
+                let st = hps_study::reference_stochastic_linearisation(model)
+                    .context("--valve stochastic")?;
                 let r = &st.road;
                 let description = format!(
                     "stochastic at ISO 8608 class {}, {}-{} cycles/m, {:.0} km/h ({} fixed-point iterations): {}",

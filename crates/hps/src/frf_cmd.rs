@@ -149,17 +149,7 @@ pub fn compute(
         .collect())
 }
 
-/// The name of the transfer function from road input `j` to tyre force `i`
-/// (1-based) of an `n`-axle vehicle: `G23` while every index has one digit,
-/// `G2_11` from ten axles on, so that no two names coincide (`G111` could
-/// be G1,11 or G11,1).
-pub fn gij(i: usize, j: usize, n: usize) -> String {
-    if n <= 9 {
-        format!("G{i}{j}")
-    } else {
-        format!("G{i}_{j}")
-    }
-}
+pub use hps_frf::transfer_name as gij;
 
 /// How a signal prints in titles: hps's own `F_t_<axle>` and `z_r_<axle>`
 /// as `F_t,<axle>` and `z_r,<axle>`, any other by its name.

@@ -17,14 +17,24 @@ pub fn paper_fit(base: &Vehicle) -> Result<FitResult> {
     fit(base, &PAPER_FREE.map(String::from), targets, 50)
 }
 
-/// RMS of `fitted − observed` (or `start − observed`) in display units
-/// (kN for Table 2, percentage points for Table 3).
-fn rms_difference(t: &TargetResult, fitted: bool) -> f64 {
-    let scale = if t.entries.first().is_some_and(|e| e.unit == "N") {
-        1e-3
+/// True for the bump-peak target (entries in N; the DLSC target's are fractions).
+fn is_forces(t: &TargetResult) -> bool {
+    t.entries.first().is_some_and(|e| e.unit == "N")
+}
+
+/// The factor from SI to the displayed unit, the unit in a table and in
+/// words: kN for the bump peaks, % (percentage points) for the DLSC.
+fn display_unit(t: &TargetResult) -> (f64, &'static str, &'static str) {
+    if is_forces(t) {
+        (1e-3, "kN", "kN")
     } else {
-        1e2
-    };
+        (1e2, "%", "percentage points")
+    }
+}
+
+/// RMS of `fitted − observed` (or `start − observed`) in display units.
+fn rms_difference(t: &TargetResult, fitted: bool) -> f64 {
+    let scale = display_unit(t).0;
     let n = t.entries.len().max(1) as f64;
     (t.entries
         .iter()
@@ -50,11 +60,7 @@ pub fn section(f: &FitResult, files: &mut Files) -> Result<Section> {
         "residual_fitted",
     ])?;
     for t in &f.targets {
-        let (scale, unit) = if t.entries.first().is_some_and(|e| e.unit == "N") {
-            (1e-3, "kN")
-        } else {
-            (1e2, "%")
-        };
+        let (scale, unit, _) = display_unit(t);
         for e in &t.entries {
             etable.push_row(vec![
                 Cell::Text(t.name.clone()),
@@ -74,11 +80,7 @@ pub fn section(f: &FitResult, files: &mut Files) -> Result<Section> {
         .targets
         .iter()
         .map(|t| {
-            let unit = if t.entries.first().is_some_and(|e| e.unit == "N") {
-                "kN"
-            } else {
-                "percentage points"
-            };
+            let unit = display_unit(t).2;
             KeyFact {
                 label: format!("RMS difference from {}", t.name),
                 value: format!("{:.2} {unit}", rms_difference(t, true)),
@@ -160,11 +162,7 @@ pub fn section(f: &FitResult, files: &mut Files) -> Result<Section> {
             }
         )));
     }
-    if let Some(t2) = f
-        .targets
-        .iter()
-        .find(|t| t.entries.first().is_some_and(|e| e.unit == "N"))
-    {
+    if let Some(t2) = f.targets.iter().find(|t| is_forces(t)) {
         let find = |label: &str| t2.entries.iter().find(|e| e.label == label);
         for d in ["d = 10 mm", "d = 20 mm", "d = 30 mm"] {
             let (Some(m), Some(r)) = (
