@@ -33,6 +33,9 @@ pub enum MetricsError {
         /// Number of axles given.
         n: usize,
     },
+    /// A spectral configuration with no source (`n_sources = 0`).
+    #[error("n_sources = 0: a spectral analysis needs at least one road source")]
+    NoSources,
     /// The number of force histories differs from the number of static loads.
     #[error("{histories} force histories but {static_loads} static loads")]
     AxleCountMismatch {

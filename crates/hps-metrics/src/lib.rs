@@ -33,7 +33,10 @@ pub use spectral::{
     SpectralConfig, SpectralMetrics,
 };
 pub use stats::{percentile, road_stress_factor};
-pub use time_domain::{dls_histories, time_domain_metrics, AxleTimeMetrics, GroupTimeMetrics};
+pub use time_domain::{
+    dls_histories, lateral_transfer, time_domain_metrics, AxleTimeMetrics, GroupTimeMetrics,
+    LateralTransferMetrics,
+};
 
 /// Checks that every static load is positive and finite (N).
 pub(crate) fn validate_static_loads(static_loads_n: &[f64]) -> Result<(), MetricsError> {

@@ -53,6 +53,12 @@ pub struct SpectralConfig {
     /// `∫ |h_k(f)|² G_z(f) df` are wanted (e.g. valve flows, for stochastic
     /// linearisation). Default 0 when built with [`SpectralConfig::new`].
     pub n_extra: usize,
+    /// Number of mutually uncorrelated unit sources the response is given
+    /// for (default 1). With `m` sources the callback writes `m` blocks,
+    /// source-major, and every variance is the sum over the sources: a
+    /// two-track road of coherence ρ is two sources after the factorisation
+    /// `[[1, ρ], [ρ, 1]] = L Lᵀ`, `L = [[1, 0], [ρ, √(1 − ρ²)]]`.
+    pub n_sources: usize,
     /// Initial cut points (Hz), typically the damped natural frequencies
     /// `|Im p| / 2π` of the lightly damped modes. Default empty.
     pub hints_hz: Vec<f64>,
@@ -67,6 +73,7 @@ impl SpectralConfig {
         Self {
             band,
             n_extra: 0,
+            n_sources: 1,
             hints_hz: Vec::new(),
             quad: QuadConfig::default(),
         }
@@ -163,7 +170,9 @@ pub fn dls_weights(static_loads_n: &[f64]) -> Result<Vec<Vec<f64>>, MetricsError
 /// - `response(f, h, extra)` writes into `h[i]` the tyre-force response of
 ///   axle `i` per unit road input, `H_i(f) = Σ_j G_ij(j2πf) e^{−j2πf τ_j}`
 ///   (N/m), and into `extra[k]` any extra response (unit per metre of road);
-///   both buffers are zeroed before each call;
+///   both buffers are zeroed before each call; with `config.n_sources = m`
+///   they hold `m` blocks (`h[s n + i]`, `extra[s n_extra + k]`), one per
+///   uncorrelated unit source, and each variance below is summed over them;
 ///
 /// and the result holds, for each axle,
 /// `σ²_F,i = ∫ |H_i|² G_z df`, `σ²_DLS,i = ∫ |w_i·H|² G_z df` (weights from
@@ -189,10 +198,14 @@ where
     let w = dls_weights(static_loads_n)?;
     let n = static_loads_n.len();
     let n_extra = config.n_extra;
+    let n_sources = config.n_sources;
+    if n_sources == 0 {
+        return Err(MetricsError::NoSources);
+    }
     // Channels: [0, n) DLS variance, [n, 2n) force variance, then extras.
     let n_channels = 2 * n + n_extra;
-    let mut h = vec![Complex64::new(0.0, 0.0); n];
-    let mut extra = vec![Complex64::new(0.0, 0.0); n_extra];
+    let mut h = vec![Complex64::new(0.0, 0.0); n * n_sources];
+    let mut extra = vec![Complex64::new(0.0, 0.0); n_extra * n_sources];
     let integrand = |f_hz: f64, out: &mut [f64]| -> Result<(), MetricsError> {
         let g = road_psd(f_hz);
         if !(g.is_finite() && g >= 0.0) {
@@ -204,22 +217,29 @@ where
         if let Some(i) = h.iter().position(|v| !v.is_finite()) {
             return Err(MetricsError::NonFiniteResponse {
                 f_hz,
-                channel: ResponseChannel::Axle(i),
+                channel: ResponseChannel::Axle(i % n),
             });
         }
         if let Some(k) = extra.iter().position(|v| !v.is_finite()) {
             return Err(MetricsError::NonFiniteResponse {
                 f_hz,
-                channel: ResponseChannel::Extra(k),
+                channel: ResponseChannel::Extra(k % n_extra),
             });
         }
-        for i in 0..n {
-            let dls: Complex64 = w[i].iter().zip(&h).map(|(wk, hk)| hk * wk).sum();
-            out[i] = dls.norm_sqr() * g;
-            out[n + i] = h[i].norm_sqr() * g;
+        out.iter_mut().for_each(|o| *o = 0.0);
+        for hs in h.chunks_exact(n) {
+            for i in 0..n {
+                let dls: Complex64 = w[i].iter().zip(hs).map(|(wk, hk)| hk * wk).sum();
+                out[i] += dls.norm_sqr() * g;
+                out[n + i] += hs[i].norm_sqr() * g;
+            }
         }
-        for k in 0..n_extra {
-            out[2 * n + k] = extra[k].norm_sqr() * g;
+        if n_extra > 0 {
+            for es in extra.chunks_exact(n_extra) {
+                for k in 0..n_extra {
+                    out[2 * n + k] += es[k].norm_sqr() * g;
+                }
+            }
         }
         Ok(())
     };

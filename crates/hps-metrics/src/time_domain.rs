@@ -189,3 +189,41 @@ pub fn time_domain_metrics<S: AsRef<[f64]>>(
         max_dlsc_percent: 100.0 * max_dlsc,
     })
 }
+
+/// Lateral load transfer of one axle (MODEL.md §6) over a window, as
+/// fractions of the axle's static load `F_L0 + F_R0`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LateralTransferMetrics {
+    /// `(F_L0 − F_R0) / (F_L0 + F_R0)`.
+    pub static_fraction: f64,
+    /// Mean of `(F_L − F_R) / (F_L0 + F_R0)` over the window.
+    pub mean_fraction: f64,
+    /// Population standard deviation of the same.
+    pub sigma_fraction: f64,
+}
+
+/// The lateral load transfer of an axle from its left and right tyre-force
+/// histories (N) and static loads `[F_L0, F_R0]` (N).
+///
+/// # Errors
+/// Those of [`time_domain_metrics`] for a group of the two wheels.
+pub fn lateral_transfer(
+    left_n: &[f64],
+    right_n: &[f64],
+    static_loads_n: [f64; 2],
+) -> Result<LateralTransferMetrics, MetricsError> {
+    validate_histories(&[left_n, right_n])?;
+    crate::validate_static_loads(&static_loads_n)?;
+    let sum0 = static_loads_n[0] + static_loads_n[1];
+    let d: Vec<f64> = left_n
+        .iter()
+        .zip(right_n)
+        .map(|(l, r)| (l - r) / sum0)
+        .collect();
+    let m = mean(&d);
+    Ok(LateralTransferMetrics {
+        static_fraction: (static_loads_n[0] - static_loads_n[1]) / sum0,
+        mean_fraction: m,
+        sigma_fraction: std_about(&d, m),
+    })
+}

@@ -274,3 +274,45 @@ fn invalid_spectral_input_is_reported() {
         })
     ));
 }
+
+/// Two uncorrelated sources, closed form: with a flat PSD G and constant
+/// responses h_a, h_b per source, every variance is the sum over the
+/// sources, σ²_F,i = (|h_a,i|² + |h_b,i|²) G (f_max − f_min), and so is the
+/// DLS variance (weights from `dls_weights`); no source is an error.
+#[test]
+fn uncorrelated_sources_add_their_variances() {
+    let f0 = [80e3, 120e3];
+    let (g, lo, hi) = (3.0e-6, 1.0, 9.0);
+    let ha = [Complex64::new(2e5, 1e5), Complex64::new(-5e4, 0.0)];
+    let hb = [Complex64::new(0.0, 7e4), Complex64::new(3e4, -2e4)];
+    let cfg = SpectralConfig {
+        n_sources: 2,
+        ..SpectralConfig::new(FrequencyBand::new(lo, hi).unwrap())
+    };
+    let s = spectral_metrics(
+        &f0,
+        &cfg,
+        |_| g,
+        |_, h, _| {
+            h[..2].copy_from_slice(&ha);
+            h[2..].copy_from_slice(&hb);
+        },
+    )
+    .unwrap();
+    let w = dls_weights(&f0).unwrap();
+    for i in 0..2 {
+        let var_f = (ha[i].norm_sqr() + hb[i].norm_sqr()) * g * (hi - lo);
+        assert!(rel(s.axles[i].force_variance_n2, var_f) < 1e-12);
+        let dls = |h: &[Complex64; 2]| (h[0] * w[i][0] + h[1] * w[i][1]).norm_sqr();
+        let var_dls = (dls(&ha) + dls(&hb)) * g * (hi - lo);
+        assert!(rel(s.axles[i].dls_variance, var_dls) < 1e-12);
+    }
+    let none = SpectralConfig {
+        n_sources: 0,
+        ..cfg.clone()
+    };
+    assert_eq!(
+        spectral_metrics(&f0, &none, |_| g, |_, _, _| {}).unwrap_err(),
+        MetricsError::NoSources
+    );
+}

@@ -223,3 +223,28 @@ fn invalid_input_is_reported() {
         })
     ));
 }
+
+/// Lateral load transfer, closed form: left `F_L0 + a sin t`, right
+/// `F_R0 − a sin t` over whole periods gives the static value
+/// `(F_L0 − F_R0)/(F_L0 + F_R0)`, mean equal to it and σ `√2 a / S0`
+/// (the population σ of `2 a sin t / S0` over a period).
+#[test]
+fn lateral_transfer_matches_the_closed_form() {
+    let (fl, fr, a) = (52e3, 48e3, 3e3);
+    let k = 4000;
+    let t = |j: usize| std::f64::consts::TAU * j as f64 / k as f64;
+    let left: Vec<f64> = (0..k).map(|j| fl + a * t(j).sin()).collect();
+    let right: Vec<f64> = (0..k).map(|j| fr - a * t(j).sin()).collect();
+    let m = hps_metrics::lateral_transfer(&left, &right, [fl, fr]).unwrap();
+    let s0 = fl + fr;
+    assert!((m.static_fraction - 0.04).abs() < 1e-15);
+    assert!((m.mean_fraction - 0.04).abs() < 1e-12);
+    let want = 2f64.sqrt() * a / s0;
+    assert!(
+        (m.sigma_fraction - want).abs() < 1e-12 * want,
+        "{}",
+        m.sigma_fraction
+    );
+    assert!(hps_metrics::lateral_transfer(&left, &right[..10], [fl, fr]).is_err());
+    assert!(hps_metrics::lateral_transfer(&left, &right, [fl, 0.0]).is_err());
+}

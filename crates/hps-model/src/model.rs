@@ -636,6 +636,27 @@ impl Model {
             .collect()
     }
 
+    /// The road track (0 left, 1 right) under wheel station `station`: in
+    /// the full layout stations are axle-major, left then right; the half
+    /// vehicle runs on one track (0).
+    pub fn station_track(&self, station: usize) -> usize {
+        if self.vehicle.layout == crate::vehicle::Layout::Full {
+            station % 2
+        } else {
+            0
+        }
+    }
+
+    /// Number of road tracks the wheel stations run on: 2 in the full
+    /// layout, 1 in the half vehicle.
+    pub fn n_tracks(&self) -> usize {
+        if self.vehicle.layout == crate::vehicle::Layout::Full {
+            2
+        } else {
+            1
+        }
+    }
+
     pub fn n_states(&self) -> usize {
         self.layout.len()
     }

@@ -304,6 +304,10 @@ pub struct ReferenceRoad {
     pub band_cycles_per_m: [f64; 2],
     /// Vehicle speed, m/s.
     pub speed_m_per_s: f64,
+    /// Full layout: distance `B` between the left and right wheel tracks
+    /// of the two-track road (MODEL.md §6), m; default the mean tyre track.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track_spacing_m: Option<f64>,
 }
 
 /// An invalid vehicle description. Every message names the field, the value
@@ -434,6 +438,7 @@ pub mod limits {
     pub const ROAD_BAND: Limit =
         Limit::new("reference_road.band_cycles_per_m", 1e-3, 10.0, "cycles/m");
     pub const ROAD_SPEED: Limit = Limit::new("reference_road.speed_m_per_s", 0.5, 70.0, "m/s");
+    pub const ROAD_TRACK: Limit = Limit::new("reference_road.track_spacing_m", 0.1, 5.0, "m");
     pub const ROLL_INERTIA: Limit = Limit::new("body.roll_inertia_kg_m2", 10.0, 1e7, "kg m^2");
     pub const TYRE_TRACK: Limit = Limit::new("axles[].tyre_track_m", 0.1, 5.0, "m");
     pub const UNIT_TRACK: Limit = Limit::new("axles[].unit_track_m", 0.1, 5.0, "m");
@@ -445,7 +450,7 @@ pub mod limits {
 }
 
 /// Every vehicle-field limit, in file order.
-pub const LIMITS: [Limit; 32] = {
+pub const LIMITS: [Limit; 33] = {
     use limits::*;
     [
         ROLL_INERTIA,
@@ -480,6 +485,7 @@ pub const LIMITS: [Limit; 32] = {
         MINOR_LOSS,
         ROAD_BAND,
         ROAD_SPEED,
+        ROAD_TRACK,
     ]
 };
 
@@ -834,6 +840,29 @@ impl Vehicle {
             ));
         }
         L::ROAD_SPEED.check(0, r.speed_m_per_s)?;
+        if let Some(b) = r.track_spacing_m {
+            if self.layout != Layout::Full {
+                return Err(bad(
+                    "reference_road.track_spacing_m",
+                    b,
+                    "no value in a half-layout file (one side runs on one track); \"layout\": \"full\" for two tracks",
+                ));
+            }
+            L::ROAD_TRACK.check(0, b)?;
+        }
         Ok(())
+    }
+
+    /// The distance between the two wheel tracks of the road (MODEL.md §6),
+    /// m: the reference road's `track_spacing_m`, else the mean tyre track
+    /// over the axles; `None` for a half vehicle (one track).
+    pub fn road_track_spacing_m(&self) -> Option<f64> {
+        if self.layout != Layout::Full {
+            return None;
+        }
+        self.reference_road.track_spacing_m.or_else(|| {
+            let t: Vec<f64> = self.axles.iter().filter_map(|a| a.tyre_track_m).collect();
+            (!t.is_empty()).then(|| t.iter().sum::<f64>() / t.len() as f64)
+        })
     }
 }

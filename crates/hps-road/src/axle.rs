@@ -19,9 +19,15 @@ pub struct RoadInput {
 /// The front axle is at road position `x_front(t) = x_front0 + V t` (m); axle j,
 /// `x_j` metres behind it, at `x_front(t) − x_j`, so it sees the front axle's
 /// input exactly `x_j / V` later (exact wheelbase delay).
+///
+/// "Axle" here is a road input: a wheel station of a full vehicle (MODEL.md
+/// §6), which runs on one of the road's tracks ([`AxleInputs::with_tracks`]).
 #[derive(Debug, Clone)]
 pub struct AxleInputs<R> {
-    road: R,
+    /// One profile per track.
+    roads: Vec<R>,
+    /// The track each axle runs on.
+    track: Vec<usize>,
     speed: Speed,
     axles: Vec<f64>,
     front_start: f64,
@@ -39,6 +45,38 @@ impl<R: RoadProfile> AxleInputs<R> {
         axle_positions_m: Vec<f64>,
         front_start_m: f64,
     ) -> Result<Self, RoadError> {
+        let track = vec![0; axle_positions_m.len()];
+        Self::with_tracks(vec![road], track, speed, axle_positions_m, front_start_m)
+    }
+
+    /// A road of several tracks (left and right, MODEL.md §6): axle `j`
+    /// runs on `roads[track[j]]`. Otherwise as [`AxleInputs::new`].
+    ///
+    /// # Errors
+    /// Those of [`AxleInputs::new`]; [`RoadError::Length`] if `track` and
+    /// the positions differ in length, [`RoadError::Track`] for a track
+    /// index without a road.
+    pub fn with_tracks(
+        roads: Vec<R>,
+        track: Vec<usize>,
+        speed: Speed,
+        axle_positions_m: Vec<f64>,
+        front_start_m: f64,
+    ) -> Result<Self, RoadError> {
+        if track.len() != axle_positions_m.len() {
+            return Err(RoadError::Length {
+                field: "track of each axle",
+                found: track.len(),
+                expected: axle_positions_m.len(),
+            });
+        }
+        if let Some((index, &t)) = track.iter().enumerate().find(|(_, &t)| t >= roads.len()) {
+            return Err(RoadError::Track {
+                index,
+                track: t,
+                tracks: roads.len(),
+            });
+        }
         if axle_positions_m.is_empty() {
             return Err(RoadError::Empty {
                 field: "axle positions",
@@ -59,16 +97,27 @@ impl<R: RoadProfile> AxleInputs<R> {
             });
         }
         Ok(Self {
-            road,
+            roads,
+            track,
             speed,
             axles: axle_positions_m,
             front_start: front_start_m,
         })
     }
 
-    /// The road profile.
+    /// The road profile (of the first track).
     pub fn road(&self) -> &R {
-        &self.road
+        &self.roads[0]
+    }
+
+    /// The profile of every track.
+    pub fn roads(&self) -> &[R] {
+        &self.roads
+    }
+
+    /// The track axle `axle` runs on.
+    pub fn track(&self, axle: usize) -> Option<usize> {
+        self.track.get(axle).copied()
     }
 
     /// The speed.
@@ -106,7 +155,7 @@ impl<R: RoadProfile> AxleInputs<R> {
     /// Road height and velocity under axle `axle` at time `t` (s).
     pub fn input(&self, axle: usize, t: f64) -> Option<RoadInput> {
         let x = self.position(axle, t)?;
-        let (height, slope) = self.road.height_and_slope(x);
+        let (height, slope) = self.roads[self.track[axle]].height_and_slope(x);
         Some(RoadInput {
             height,
             velocity: self.speed.mps() * slope,
@@ -125,8 +174,8 @@ impl<R: RoadProfile> AxleInputs<R> {
         }
         let v = self.speed.mps();
         let x_front = self.front_start + v * t;
-        for (o, &xj) in out.iter_mut().zip(&self.axles) {
-            let (height, slope) = self.road.height_and_slope(x_front - xj);
+        for ((o, &xj), &k) in out.iter_mut().zip(&self.axles).zip(&self.track) {
+            let (height, slope) = self.roads[k].height_and_slope(x_front - xj);
             *o = RoadInput {
                 height,
                 velocity: v * slope,
@@ -139,9 +188,14 @@ impl<R: RoadProfile> AxleInputs<R> {
     /// passes a kink of the road (e.g. each axle's entry into and exit from a
     /// bump), sorted and without duplicates: the integrator's breakpoints.
     pub fn breakpoints(&self, t_start: f64, t_end: f64) -> Vec<f64> {
-        let kinks = self.road.kinks();
+        let kinks: Vec<Vec<f64>> = self.roads.iter().map(|r| r.kinks()).collect();
+        let kinks = &kinks;
         let mut times: Vec<f64> = (0..self.axles.len())
-            .flat_map(|j| kinks.iter().filter_map(move |&x| self.arrival_time(j, x)))
+            .flat_map(|j| {
+                kinks[self.track[j]]
+                    .iter()
+                    .filter_map(move |&x| self.arrival_time(j, x))
+            })
             .filter(|&t| t > t_start && t < t_end)
             .collect();
         times.sort_by(f64::total_cmp);

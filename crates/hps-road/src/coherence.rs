@@ -150,6 +150,17 @@ impl Coherence {
         Coherence::Table(rows).validated()
     }
 
+    /// A plain description for reports ("isotropic, B = 1.9 m").
+    pub fn describe(&self) -> String {
+        match self {
+            Coherence::Isotropic { track_m } => {
+                format!("isotropic (Robson), tracks B = {track_m} m apart")
+            }
+            Coherence::One => "one (identical tracks)".into(),
+            Coherence::Table(rows) => format!("measured table of {} points", rows.len()),
+        }
+    }
+
     /// `ρ(n)` at wavenumber `n` (cycles/m).
     pub fn at(&self, n: f64) -> f64 {
         match self {

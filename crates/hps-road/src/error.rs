@@ -86,6 +86,16 @@ pub enum RoadError {
         /// Parameter name.
         field: &'static str,
     },
+    /// An axle on a track the road does not have.
+    #[error("axle {index} runs on track {track} but the road has {tracks} track(s)")]
+    Track {
+        /// Axle index.
+        index: usize,
+        /// Its track.
+        track: usize,
+        /// Number of tracks.
+        tracks: usize,
+    },
     /// An output buffer of the wrong length.
     #[error("{field} has {found} entries but {expected} are needed")]
     Length {
@@ -116,23 +126,31 @@ pub enum RoadError {
 #[non_exhaustive]
 pub enum CsvError {
     /// No header line (the text is empty or only comments).
-    #[error("road CSV is empty: expected the header line \"distance_m,height_m\"")]
+    #[error("road CSV is empty: expected the header line \"distance_m,height_m\" (or \"distance_m,left_height_m,right_height_m\" for two tracks)")]
     Empty,
     /// The first non-comment line is not the header.
-    #[error("road CSV line {line}: header {found:?} is invalid: expected \"distance_m,height_m\"")]
+    #[error("road CSV line {line}: header {found:?} is invalid: expected \"distance_m,height_m\" (or \"distance_m,left_height_m,right_height_m\" for two tracks)")]
     Header {
         /// Line number.
         line: usize,
         /// The line found.
         found: String,
     },
-    /// A data line without exactly two fields.
-    #[error("road CSV line {line}: {found} field(s) found: expected 2 (distance_m,height_m)")]
+    /// A two-track road where one track is expected.
+    #[error("road CSV line {line}: a two-track road (distance_m,left_height_m,right_height_m) where one track is expected: a half vehicle runs on one track (give \"distance_m,height_m\")")]
+    TwoTracks {
+        /// Line number of the header.
+        line: usize,
+    },
+    /// A data line whose number of fields differs from the header's.
+    #[error("road CSV line {line}: {found} field(s) found: expected {expected}, as in the header")]
     FieldCount {
         /// Line number.
         line: usize,
         /// Number of fields found.
         found: usize,
+        /// Number of columns of the header.
+        expected: usize,
     },
     /// A field that is not a number.
     #[error("road CSV line {line}, column {column}: {value:?} is not a number (expected {unit})")]

@@ -72,6 +72,21 @@ pub trait RoadProfile {
     }
 }
 
+/// An optional profile: `None` is a flat road (e.g. the other track of a
+/// one-sided bump).
+impl<R: RoadProfile> RoadProfile for Option<R> {
+    fn height_and_slope(&self, x: f64) -> (f64, f64) {
+        match self {
+            Some(r) => r.height_and_slope(x),
+            None if x.is_finite() => (0.0, 0.0),
+            None => (f64::NAN, f64::NAN),
+        }
+    }
+    fn kinks(&self) -> Vec<f64> {
+        self.as_ref().map(|r| r.kinks()).unwrap_or_default()
+    }
+}
+
 impl<R: RoadProfile + ?Sized> RoadProfile for &R {
     fn height_and_slope(&self, x: f64) -> (f64, f64) {
         (**self).height_and_slope(x)

@@ -28,15 +28,35 @@ impl MeasuredRoad {
     /// The header the CSV must start with.
     pub const HEADER: &'static str = "distance_m,height_m";
 
+    /// The header of a two-track road (MODEL.md §6).
+    pub const TWO_TRACK_HEADER: &'static str = "distance_m,left_height_m,right_height_m";
+
     /// Parses CSV text: a header line `distance_m,height_m`, then one
     /// `distance,height` pair (m, m) per line. Blank lines and comments (from
     /// `#` to the end of the line) are ignored; spaces around fields are
     /// allowed. At least two points, finite, distances strictly increasing.
     /// Errors name the line (from 1), the column and the value.
     pub fn from_csv(text: &str) -> Result<Self, CsvError> {
+        let mut tracks = Self::tracks_from_csv(text)?;
+        if tracks.len() != 1 {
+            let line = text
+                .lines()
+                .position(|l| !l.split('#').next().unwrap_or("").trim().is_empty())
+                .map_or(1, |i| i + 1);
+            return Err(CsvError::TwoTracks { line });
+        }
+        Ok(tracks.remove(0))
+    }
+
+    /// Parses a road of one track (header `distance_m,height_m`) or of two
+    /// (header `distance_m,left_height_m,right_height_m`: the left and the
+    /// right wheel track at the same distances), as [`MeasuredRoad::from_csv`];
+    /// one road per height column, left first.
+    pub fn tracks_from_csv(text: &str) -> Result<Vec<Self>, CsvError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut header_seen = false;
-        let (mut x, mut z) = (Vec::new(), Vec::new());
+        let mut columns: Vec<&'static str> = Vec::new();
+        let (mut x, mut z) = (Vec::new(), Vec::<Vec<f64>>::new());
         for (i, raw) in text.lines().enumerate() {
             let line = i + 1;
             let content = raw.split('#').next().unwrap_or("").trim();
@@ -45,23 +65,30 @@ impl MeasuredRoad {
             }
             let fields: Vec<&str> = content.split(',').map(str::trim).collect();
             if !header_seen {
-                if fields != ["distance_m", "height_m"] {
-                    return Err(CsvError::Header {
-                        line,
-                        found: raw.to_string(),
-                    });
-                }
+                columns = match fields.as_slice() {
+                    ["distance_m", "height_m"] => vec!["height_m"],
+                    ["distance_m", "left_height_m", "right_height_m"] => {
+                        vec!["left_height_m", "right_height_m"]
+                    }
+                    _ => {
+                        return Err(CsvError::Header {
+                            line,
+                            found: raw.to_string(),
+                        })
+                    }
+                };
+                z = vec![Vec::new(); columns.len()];
                 header_seen = true;
                 continue;
             }
-            if fields.len() != 2 {
+            if fields.len() != columns.len() + 1 {
                 return Err(CsvError::FieldCount {
                     line,
                     found: fields.len(),
+                    expected: columns.len() + 1,
                 });
             }
             let xi = parse_field(line, "distance_m", fields[0])?;
-            let zi = parse_field(line, "height_m", fields[1])?;
             if let Some(&previous) = x.last() {
                 if xi <= previous {
                     return Err(CsvError::NotIncreasing {
@@ -72,7 +99,9 @@ impl MeasuredRoad {
                 }
             }
             x.push(xi);
-            z.push(zi);
+            for (k, column) in columns.iter().enumerate() {
+                z[k].push(parse_field(line, column, fields[k + 1])?);
+            }
         }
         if !header_seen {
             return Err(CsvError::Empty);
@@ -80,7 +109,7 @@ impl MeasuredRoad {
         if x.len() < 2 {
             return Err(CsvError::TooFewPoints { found: x.len() });
         }
-        Ok(Self::build(x, z))
+        Ok(z.into_iter().map(|zk| Self::build(x.clone(), zk)).collect())
     }
 
     /// A road from points: distances (m) and heights (m) of equal length ≥ 2,

@@ -6,23 +6,22 @@
 //! amplitudes with each phase shifted by `±arccos ρ_k`,
 //!
 //! ```text
-//! right(x) = Σ a_k cos(2π n_k x + φ_k + s_k arccos ρ_k),   s_k = ±1,
+//! right(x) = Σ a_k cos(2π n_k x + φ_k + s_k arccos ρ_k),   s_k = (−1)^k,
 //! ```
 //!
-//! the signs `s_k` drawn by ChaCha20 of the same seed, stream 1. Every
-//! bin's power is then exactly the class's on both tracks, and its
+//! Every bin's power is then exactly the class's on both tracks, and its
 //! co-spectrum (the real part of the cross-spectrum) exactly
-//! `ρ_k G_d(n_k)`; the quadrature part `±√(1 − ρ_k²) G_d` has a random sign
-//! and vanishes in expectation, as for an isotropic surface. (MODEL.md §6
-//! mixes in a second cosine of independent phase,
-//! `ρ cos(…+φ) + √(1−ρ²) cos(…+ψ)`, which gives the cross-spectrum only in
-//! expectation and each bin of the right track a random power between 0
-//! and 2× the class's, so a time-domain DLSC on it would not match the
-//! spectral one bin by bin; the phase shift keeps both exact.) With `ρ ≡ 1`
-//! the tracks are identical.
-
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha20Rng;
+//! `ρ_k G_d(n_k)`. The quadrature part `s_k √(1 − ρ_k²) G_d` alternates in
+//! sign from bin to bin, so it cancels over any band of a few bins, as the
+//! zero quadrature spectrum of an isotropic surface requires. (Random signs
+//! cancel only in expectation: on the paper's truck they left a 4-6 %
+//! error in a tandem's DLSC against the spectral two-track analysis, which
+//! alternation removes. MODEL.md §6 mixes in a second cosine of
+//! independent phase, `ρ cos(…+φ) + √(1−ρ²) cos(…+ψ)`, which gives the
+//! cross-spectrum only in expectation and each bin of the right track a
+//! random power between 0 and 2× the class's, so a time-domain result on
+//! it would not match the spectral one bin by bin; the phase shift keeps
+//! both exact.) With `ρ ≡ 1` the tracks are identical.
 
 use crate::coherence::Coherence;
 use crate::error::RoadError;
@@ -45,8 +44,6 @@ impl TwoTrackRoad {
     pub fn synthesize(spec: &RandomRoadSpec, coherence: &Coherence) -> Result<Self, RoadError> {
         let coherence = coherence.clone().validated()?;
         let left = RandomRoad::synthesize(spec)?;
-        let mut rng = ChaCha20Rng::seed_from_u64(spec.seed);
-        rng.set_stream(1);
         let rho: Vec<f64> = left
             .components()
             .iter()
@@ -56,8 +53,9 @@ impl TwoTrackRoad {
             .components()
             .iter()
             .zip(&rho)
-            .map(|(c, &r)| {
-                let sign = if rng.next_u64() >> 63 == 0 { 1.0 } else { -1.0 };
+            .enumerate()
+            .map(|(k, (c, &r))| {
+                let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
                 if r == 1.0 {
                     *c
                 } else {

@@ -496,7 +496,11 @@ fn csv_errors_name_the_line_the_column_and_the_value() {
     );
     check(
         "distance_m,height_m\n0,0,7\n",
-        CsvError::FieldCount { line: 2, found: 3 },
+        CsvError::FieldCount {
+            line: 2,
+            found: 3,
+            expected: 2,
+        },
         &["line 2", "3 field"],
     );
     let err = MeasuredRoad::from_points(vec![0.0, 1.0, 0.5], vec![0.0; 3]).unwrap_err();
@@ -581,4 +585,43 @@ fn axle_inputs_are_validated() {
         .unwrap_err()
         .to_string();
     assert!(text.contains("front axle start position = NaN m"), "{text}");
+}
+
+/// Two tracks: a one-sided bump (left the bump, right `None`, a flat road)
+/// gives each left wheel the bump at its delay and each right wheel zero;
+/// the breakpoints are the left wheels' only. A two-track CSV gives both
+/// tracks at the same distances; a track index without a road is refused.
+#[test]
+fn axle_inputs_on_two_tracks_and_two_track_csvs() {
+    let (h, l) = (0.10, 1.0);
+    let v = Speed::from_kmh(5.0).unwrap();
+    let vm = v.mps();
+    let bump = SpeedBump::new(h, l).unwrap();
+    let x = vec![0.0, 0.0, 3.8, 3.8];
+    let inputs =
+        AxleInputs::with_tracks(vec![Some(bump), None], vec![0, 1, 0, 1], v, x.clone(), 0.0)
+            .unwrap();
+    for (j, &xj) in x.iter().enumerate() {
+        let t_peak = (xj + l / 2.0) / vm;
+        let z = inputs.input(j, t_peak).unwrap().height;
+        let want = if j % 2 == 0 { h } else { 0.0 };
+        assert!((z - want).abs() < 1e-12, "{j}: {z}");
+    }
+    let both = AxleInputs::new(bump, v, vec![0.0, 3.8], 0.0).unwrap();
+    assert_eq!(
+        inputs.breakpoints(-1.0, 100.0),
+        both.breakpoints(-1.0, 100.0)
+    );
+    let err = AxleInputs::with_tracks(vec![bump], vec![0, 1], v, vec![0.0, 0.0], 0.0).unwrap_err();
+    assert!(err.to_string().contains("track 1"), "{err}");
+
+    let csv = "distance_m,left_height_m,right_height_m\n0,0,0\n1,0.01,-0.02\n2,0,0\n";
+    let t = MeasuredRoad::tracks_from_csv(csv).unwrap();
+    assert_eq!(t.len(), 2);
+    assert!((t[0].height(1.0) - 0.01).abs() < 1e-15 && (t[1].height(1.0) + 0.02).abs() < 1e-15);
+    let e = MeasuredRoad::from_csv(csv).unwrap_err();
+    assert!(e.to_string().contains("two-track"), "{e}");
+    let e = MeasuredRoad::tracks_from_csv("distance_m,left_height_m,right_height_m\n0,0\n")
+        .unwrap_err();
+    assert!(e.to_string().contains("expected 3"), "{e}");
 }

@@ -64,9 +64,9 @@ fn the_sample_cross_spectrum_follows_the_isotropic_coherence() {
     }
     assert!(worst < 1e-6, "co-spectrum off by {worst}");
     assert!(worst_power < 1e-6, "power ratio off by {worst_power}");
-    // The quadrature part's random signs average out: |mean| within 4
-    // standard errors of 0 (each term is ±√(1 − ρ²) ≤ 1).
-    let m = (k_hi - k_lo + 1) as f64;
-    assert!((quad / m).abs() < 4.0 / m.sqrt(), "{}", quad / m);
+    // The quadrature part alternates in sign: the sum over the band of
+    // terms ±√(1 − ρ²), decreasing in magnitude towards 1, is at most one
+    // term in magnitude (an alternating series).
+    assert!(quad.abs() <= 1.0 + 1e-6, "{quad}");
     assert!((two.right.mean_square() / two.left.mean_square() - 1.0).abs() < 1e-12);
 }

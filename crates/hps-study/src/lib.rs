@@ -32,7 +32,7 @@ mod time_domain;
 pub use design::Design;
 pub use error::StudyError;
 pub use exact::ExactModel;
-pub use road::{RoadSpectrum, RoadSummary};
+pub use road::{default_coherence, RoadSpectrum, RoadSummary};
 pub use sizing::{
     optimise_weighted, pareto, semi_active_schedule, sized_groups, sizing_measures, BumpMeasures,
     ConstraintValue, DynamicMeasure, FrontDrop, FrontPoint, GroupMeasures, Normalisation, Schedule,
@@ -41,7 +41,8 @@ pub use sizing::{
     GAS_VOLUME_SCALE_M3, NORMALISATION_FLOOR, SIZING_ANCHOR_WEIGHT, VALVE_AREA_SCALE_M2,
 };
 pub use spectral::{
-    spectral_load_sharing, SpectralAxle, SpectralGroup, SpectralLoadSharing, ValveChoice,
+    spectral_load_sharing, LateralTransfer, SpectralAxle, SpectralGroup, SpectralLoadSharing,
+    ValveChoice,
 };
 pub use stochastic::{
     reference_stochastic_linearisation, stochastic_linearisation, valve_flow_sigma,

@@ -2,12 +2,21 @@
 //! delays, `H_i(f) = Σ_j G_ij(j2πf) e^{−j2πf τ_j}` (`τ_j = x_j / V`), evaluated
 //! by the reusable [`FrfEvaluator`] of hps-frf (exact for every conductor
 //! law: see [`crate::exact`]).
+//!
+//! A full vehicle on a two-track road (MODEL §6) has the response to each
+//! track, `H_s = Σ_{j on s} G_ij e^{−j2πf τ_j}`, and the output spectrum
+//! `G_z [H_L H_R] [[1, ρ], [ρ, 1]] [H_L H_R]^H`. With the factor
+//! `L = [[1, 0], [ρ, √(1 − ρ²)]]` of that matrix this is the sum over two
+//! uncorrelated unit sources of `|h_a|² + |h_b|²`, `h_a = H_L + ρ H_R`,
+//! `h_b = √(1 − ρ²) H_R`: the form every quadrature here takes. Identical
+//! tracks (ρ ≡ 1) and the half vehicle are one source, `Σ_j` over all inputs.
 
 use std::f64::consts::PI;
 
 use faer::{c64, Mat};
 use hps_frf::{FrfError, FrfEvaluator, FrfScratch};
 use hps_metrics::FrequencyBand;
+use hps_road::Coherence;
 
 use crate::{RoadSpectrum, StudyError};
 
@@ -22,27 +31,55 @@ pub(crate) struct DelayedResponse {
     g: Mat<c64>,
     scratch: FrfScratch,
     shifts: Vec<c64>,
+    /// Two tracks of less than full coherence: which inputs run on the
+    /// right track, the coherence and the speed (m/s); `None`: one source.
+    tracks: Option<(Vec<bool>, Coherence, f64)>,
     /// The first evaluation error, if any (the quadrature closures cannot return one).
     pub(crate) error: Option<FrfError>,
 }
 
 impl DelayedResponse {
-    /// `delays_s[j]` is the delay of input j (axle j), s.
-    pub(crate) fn new(evaluator: FrfEvaluator, delays_s: Vec<f64>) -> Result<Self, StudyError> {
+    /// The response of `model`'s evaluator (inputs: the wheel stations) to
+    /// `road`: its wheelbase delays and, for a full vehicle, its tracks.
+    pub(crate) fn new(
+        evaluator: FrfEvaluator,
+        model: &hps_model::Model,
+        road: &RoadSpectrum,
+    ) -> Result<Self, StudyError> {
+        let delays_s = axle_delays(model, road);
         let g = Mat::zeros(evaluator.outputs().len(), evaluator.inputs().len());
         let shifts = vec![c64::new(1.0, 0.0); delays_s.len()];
+        let tracks = (model.n_tracks() == 2 && road.coherence != Coherence::One).then(|| {
+            let right = (0..delays_s.len())
+                .map(|j| model.station_track(j) == 1)
+                .collect();
+            (right, road.coherence.clone(), road.speed.mps())
+        });
         Ok(DelayedResponse {
             scratch: evaluator.scratch(),
             evaluator,
             delays_s,
             g,
             shifts,
+            tracks,
             error: None,
         })
     }
 
-    /// Writes `H_i(f)` for every output `i` into `out[..n_outputs]` (unit of
-    /// the output per m of road). On failure writes NaN and keeps the error.
+    /// Number of uncorrelated unit sources [`DelayedResponse::eval`] writes
+    /// a block of responses for: 2 for a full vehicle on tracks of
+    /// coherence below one, else 1.
+    pub(crate) fn n_sources(&self) -> usize {
+        if self.tracks.is_some() {
+            2
+        } else {
+            1
+        }
+    }
+
+    /// Writes the response of every output `i` to each source `s` into
+    /// `out[s n + i]` (`n` outputs; unit of the output per m of road; see
+    /// the module docs). On failure writes NaN and keeps the error.
     pub(crate) fn eval(&mut self, f_hz: f64, out: &mut [c64]) {
         let omega = 2.0 * PI * f_hz;
         if let Err(e) = self
@@ -57,10 +94,32 @@ impl DelayedResponse {
         for (s, t) in self.shifts.iter_mut().zip(&self.delays_s) {
             *s = c64::from_polar(1.0, -omega * t);
         }
-        for (i, o) in out.iter_mut().enumerate().take(self.g.nrows()) {
-            *o = (0..self.g.ncols())
-                .map(|j| self.g[(i, j)] * self.shifts[j])
-                .sum();
+        let n = self.g.nrows();
+        match &self.tracks {
+            None => {
+                for (i, o) in out.iter_mut().enumerate().take(n) {
+                    *o = (0..self.g.ncols())
+                        .map(|j| self.g[(i, j)] * self.shifts[j])
+                        .sum();
+                }
+            }
+            Some((right, coherence, speed)) => {
+                let rho = coherence.at(f_hz / speed);
+                let rest = (1.0 - rho * rho).max(0.0).sqrt();
+                for i in 0..n {
+                    let (mut hl, mut hr) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
+                    for (j, &r) in right.iter().enumerate() {
+                        let v = self.g[(i, j)] * self.shifts[j];
+                        if r {
+                            hr += v;
+                        } else {
+                            hl += v;
+                        }
+                    }
+                    out[i] = hl + hr * rho;
+                    out[n + i] = hr * rest;
+                }
+            }
         }
     }
 

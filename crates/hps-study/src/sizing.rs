@@ -291,6 +291,9 @@ pub struct SizingSettings {
     pub road_class: RoadClass,
     /// Wavenumber band, cycles/m [0.01–0.5].
     pub band: Band,
+    /// Coherence of a full vehicle's two tracks [`None`: the vehicle's
+    /// default, [`crate::default_coherence`]].
+    pub coherence: Option<hps_road::Coherence>,
     /// Speeds of the dynamic measure, km/h [60, 70, 80, 90].
     pub speeds_kmh: Vec<f64>,
     /// The bump run [Table 2's bump at 5 km/h, sampled at 1 kHz so that the
@@ -340,6 +343,7 @@ impl Default for SizingSettings {
             dynamic_measure: DynamicMeasure::Mean,
             road_class: RoadClass::A,
             band: Band::new(0.01, 0.5).expect("valid band"),
+            coherence: None,
             speeds_kmh: PAPER_TABLE3_SPEEDS_KMH.to_vec(),
             bump: BumpSettings {
                 sim: SimSettings {
@@ -522,15 +526,20 @@ impl SizingSettings {
         Ok(Bounds::new(lo, hi)?.with_scale(scale)?)
     }
 
-    fn roads(&self, class: RoadClass) -> Result<Vec<RoadSpectrum>, SizingError> {
+    fn roads(&self, class: RoadClass, vehicle: &Vehicle) -> Result<Vec<RoadSpectrum>, SizingError> {
+        let coherence = self
+            .coherence
+            .clone()
+            .unwrap_or_else(|| crate::default_coherence(vehicle));
         self.speeds_kmh
             .iter()
             .map(|&v| {
-                Ok(RoadSpectrum {
+                Ok(RoadSpectrum::new(
                     class,
-                    band: self.band,
-                    speed: Speed::from_kmh(v).map_err(StudyError::from)?,
-                })
+                    self.band,
+                    Speed::from_kmh(v).map_err(StudyError::from)?,
+                    coherence.clone(),
+                ))
             })
             .collect()
     }
@@ -1734,7 +1743,7 @@ impl<'a> Sizing<'a> {
 
     /// The evaluator of the settings' own roads, on the shared cache.
     fn evaluator(&self) -> Result<Evaluator<'_>, SizingError> {
-        let roads = self.settings.roads(self.settings.road_class)?;
+        let roads = self.settings.roads(self.settings.road_class, self.base)?;
         Evaluator::new(
             self.base,
             self.settings,
@@ -1964,13 +1973,13 @@ impl<'a> Sizing<'a> {
         };
         let mut roads = Vec::new();
         for &c in &classes {
-            roads.extend(s1.roads(c)?);
+            roads.extend(s1.roads(c, self.base)?);
         }
         // The same evaluations as the other drivers' when s1 evaluates designs
         // as the settings do; otherwise a cache of its own.
         let same = s1.variables == settings.variables
             && s1.dynamic_measure == settings.dynamic_measure
-            && roads == settings.roads(settings.road_class)?;
+            && roads == settings.roads(settings.road_class, self.base)?;
         let cache = if same {
             self.cache.clone()
         } else {

@@ -16,7 +16,7 @@ use hps_metrics::{spectral_metrics, QuadConfig, SpectralConfig};
 use hps_model::Model;
 use serde::Serialize;
 
-use crate::response::{axle_delays, frequency_band, DelayedResponse};
+use crate::response::{frequency_band, DelayedResponse};
 use crate::stochastic::{stochastic_linearisation, StochasticLinearisation, StochasticSettings};
 use crate::{RoadSpectrum, RoadSummary, StudyError};
 
@@ -60,6 +60,17 @@ pub struct SpectralGroup {
     pub dlsc_percent: f64,
 }
 
+/// Lateral load transfer of one axle of a full vehicle (MODEL §6):
+/// `LLT = (F_L − F_R) / (F_L0 + F_R0)`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LateralTransfer {
+    pub axle: String,
+    /// Static value `(F_L0 − F_R0) / (F_L0 + F_R0)`, %.
+    pub static_percent: f64,
+    /// Standard deviation of the dynamic part on the road, %.
+    pub sigma_percent: f64,
+}
+
 /// Spectral load-sharing metrics of one design on one road.
 #[derive(Clone, Debug, Serialize)]
 pub struct SpectralLoadSharing {
@@ -77,6 +88,8 @@ pub struct SpectralLoadSharing {
     /// Valve-flow standard deviation per unit under this linearisation, m³/s.
     pub valve_flow_sigma_m3_per_s: Vec<f64>,
     pub groups: Vec<SpectralGroup>,
+    /// Lateral load transfer of each axle (full vehicle; empty for the half).
+    pub lateral_transfer: Vec<LateralTransfer>,
     /// True if every quadrature met its tolerance.
     pub quadrature_converged: bool,
     /// Integrand evaluations used (all quadratures), for the record.
@@ -110,22 +123,33 @@ pub fn spectral_load_sharing(
     let exact = ExactModel::with_equivalent(model, &equivalent, outputs, None)?;
     let na = model.axles.len();
     let nu = model.units.len();
-    let mut resp = DelayedResponse::new(exact.evaluator()?, axle_delays(model, road))?;
+    let mut resp = DelayedResponse::new(exact.evaluator()?, model, road)?;
     let band = frequency_band(road)?;
+    let ns = resp.n_sources();
     let config = SpectralConfig {
         band,
         n_extra: 0,
+        n_sources: ns,
         hints_hz: resp.hints_hz(&band),
         quad: quad.clone(),
     };
     let static_all: Vec<f64> = model.axles.iter().map(|a| a.f_t0).collect();
-    let mut all = vec![c64::new(0.0, 0.0); na + nu];
+    let no = na + nu;
+    let mut all = vec![c64::new(0.0, 0.0); no * ns];
+    // Full vehicle: the wheel pairs (left, right station) of each axle.
+    let pairs: Vec<(usize, usize)> = if model.n_tracks() == 2 {
+        (0..na / 2).map(|a| (2 * a, 2 * a + 1)).collect()
+    } else {
+        Vec::new()
+    };
+    let np = pairs.len();
 
-    // Per-axle statistics and the valve flows in one quadrature: every axle
-    // is treated as one group, whose group-level DLS fields are not used.
+    // Per-axle statistics, the valve flows and the lateral transfers in one
+    // quadrature: every axle is treated as one group, whose group-level DLS
+    // fields are not used.
     let per_axle = {
         let cfg = SpectralConfig {
-            n_extra: nu,
+            n_extra: nu + np,
             ..config.clone()
         };
         spectral_metrics(
@@ -134,8 +158,15 @@ pub fn spectral_load_sharing(
             |f| road.psd(f),
             |f, h, extra| {
                 resp.eval(f, &mut all);
-                h.copy_from_slice(&all[..na]);
-                extra.copy_from_slice(&all[na..]);
+                for s in 0..ns {
+                    let a = &all[s * no..(s + 1) * no];
+                    h[s * na..(s + 1) * na].copy_from_slice(&a[..na]);
+                    let e = &mut extra[s * (nu + np)..(s + 1) * (nu + np)];
+                    e[..nu].copy_from_slice(&a[na..]);
+                    for (k, &(l, r)) in pairs.iter().enumerate() {
+                        e[nu + k] = (a[l] - a[r]) / (static_all[l] + static_all[r]);
+                    }
+                }
             },
         )
         .map_err(|e| resp.explain(e))?
@@ -153,8 +184,11 @@ pub fn spectral_load_sharing(
             |f| road.psd(f),
             |f, h, _| {
                 resp.eval(f, &mut all);
-                for (hk, &i) in h.iter_mut().zip(&idx) {
-                    *hk = all[i];
+                let n = idx.len();
+                for s in 0..ns {
+                    for (hk, &i) in h[s * n..(s + 1) * n].iter_mut().zip(&idx) {
+                        *hk = all[s * no + i];
+                    }
                 }
             },
         )
@@ -191,12 +225,22 @@ pub fn spectral_load_sharing(
             })
             .collect(),
         units: model.units.iter().map(|u| u.name.clone()).collect(),
-        valve_flow_sigma_m3_per_s: per_axle
-            .extra
+        valve_flow_sigma_m3_per_s: per_axle.extra[..nu]
             .iter()
             .map(|c| c.variance.max(0.0).sqrt())
             .collect(),
         groups,
+        lateral_transfer: pairs
+            .iter()
+            .zip(&per_axle.extra[nu..])
+            .enumerate()
+            .map(|(a, (&(l, r), c))| LateralTransfer {
+                axle: model.vehicle.axles[a].name.clone(),
+                static_percent: 100.0 * (static_all[l] - static_all[r])
+                    / (static_all[l] + static_all[r]),
+                sigma_percent: 100.0 * c.variance.max(0.0).sqrt(),
+            })
+            .collect(),
         quadrature_converged: converged,
         quadrature_evaluations: evals,
     })

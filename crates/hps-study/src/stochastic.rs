@@ -25,7 +25,7 @@ use serde::Serialize;
 
 use crate::error::positive;
 use crate::exact::ExactModel;
-use crate::response::{axle_delays, frequency_band, DelayedResponse};
+use crate::response::{frequency_band, DelayedResponse};
 use crate::{RoadSpectrum, RoadSummary, StudyError};
 
 /// Settings of [`stochastic_linearisation`]. Defaults in brackets.
@@ -169,16 +169,20 @@ fn flow_sigma(
     let n_cond = model.conductors.len();
     let rows: Vec<usize> = (na + n_cond..na + n_cond + nu).chain(na..na + nc).collect();
     let exact = ExactModel::with_equivalent(model, equivalent, outputs, Some(&rows))?;
-    let mut resp = DelayedResponse::new(exact.evaluator()?, axle_delays(model, road))?;
+    let mut resp = DelayedResponse::new(exact.evaluator()?, model, road)?;
     let band = frequency_band(road)?;
     let hints = resp.hints_hz(&band);
-    let mut h = vec![c64::new(0.0, 0.0); nu + nc];
+    let ns = resp.n_sources();
+    let mut h = vec![c64::new(0.0, 0.0); (nu + nc) * ns];
     let q = integrate(
         |f, out| {
             resp.eval(f, &mut h);
             let g = road.psd(f);
-            for (o, hu) in out.iter_mut().zip(&h) {
-                *o = hu.norm_sqr() * g;
+            out.iter_mut().for_each(|o| *o = 0.0);
+            for hs in h.chunks_exact(nu + nc) {
+                for (o, hu) in out.iter_mut().zip(hs) {
+                    *o += hu.norm_sqr() * g;
+                }
             }
         },
         nu + nc,

@@ -237,6 +237,9 @@ pub struct Table3Settings {
     /// ISO 8608 class [A] and band, cycles/m [0.01–0.5]: the paper's are unknown (MODEL §5).
     pub class: RoadClass,
     pub band: Band,
+    /// Coherence of a full vehicle's two tracks [`None`: the vehicle's
+    /// default, [`crate::default_coherence`]].
+    pub coherence: Option<hps_road::Coherence>,
     /// Speeds, km/h [60, 70, 80, 90].
     pub speeds_kmh: Vec<f64>,
     /// Run the seeded nonlinear time-domain analysis too [true]; spectral only if false.
@@ -259,6 +262,7 @@ impl Default for Table3Settings {
         Table3Settings {
             class: RoadClass::A,
             band: Band::new(0.01, 0.5).expect("valid band"),
+            coherence: None,
             speeds_kmh: PAPER_TABLE3_SPEEDS_KMH.to_vec(),
             time_domain: true,
             seed: 2016,
@@ -333,11 +337,15 @@ pub fn table3_cell(
             vehicle: model.vehicle.name.clone(),
         })?;
     positive("speed_kmh", speed_kmh, "a positive speed in km/h")?;
-    let road = RoadSpectrum {
-        class: settings.class,
-        band: settings.band,
-        speed: Speed::from_kmh(speed_kmh)?,
-    };
+    let road = RoadSpectrum::new(
+        settings.class,
+        settings.band,
+        Speed::from_kmh(speed_kmh)?,
+        settings
+            .coherence
+            .clone()
+            .unwrap_or_else(|| crate::default_coherence(&model.vehicle)),
+    );
     let spec = spectral_load_sharing(
         model,
         &road,

@@ -17,25 +17,29 @@
 use std::convert::Infallible;
 
 use hps_linear::{linearise, OutputSet, ValveLinearisation};
-use hps_metrics::time_domain_metrics;
+use hps_metrics::{lateral_transfer, time_domain_metrics};
 use hps_model::Model;
 use hps_ode::{integrate, OdeSystem, SampleClock, SampleObserver, Settings, Status, Tolerance};
 use hps_road::{
-    AxleInputs, Band, RampIn, RandomRoad, RandomRoadSpec, RoadClass, RoadInput, RoadProfile, Speed,
+    AxleInputs, Band, Coherence, RampIn, RandomRoad, RandomRoadSpec, RoadClass, RoadInput,
+    RoadProfile, Speed, TwoTrackRoad,
 };
 use hps_sim::{simulate, RunStatus, SimSettings};
 use serde::Serialize;
 
 use crate::error::positive;
-use crate::{RoadSpectrum, RoadSummary, StudyError};
+use crate::{LateralTransfer, RoadSpectrum, RoadSummary, StudyError};
 
 /// The random-road protocol of MODEL §3.9. Defaults in brackets.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct RandomRoadProtocol {
     pub class: RoadClass,
     /// Wavenumber band, cycles/m.
     pub band: Band,
     pub speed: Speed,
+    /// Coherence of the two tracks of a full vehicle's road (MODEL §6;
+    /// synthesised by [`TwoTrackRoad`]); the half vehicle runs on one.
+    pub coherence: Coherence,
     /// Seed of the phase generator.
     pub seed: u64,
     /// Analysed length D, m [1000].
@@ -55,6 +59,7 @@ impl RandomRoadProtocol {
             class: road.class,
             band: road.band,
             speed: road.speed,
+            coherence: road.coherence.clone(),
             seed,
             length_m: 1000.0,
             ramp_in_s: 3.0,
@@ -65,11 +70,7 @@ impl RandomRoadProtocol {
 
     /// The road's spectrum (for the matching spectral analysis).
     pub fn spectrum(&self) -> RoadSpectrum {
-        RoadSpectrum {
-            class: self.class,
-            band: self.band,
-            speed: self.speed,
-        }
+        RoadSpectrum::new(self.class, self.band, self.speed, self.coherence.clone())
     }
 
     fn validate(&self) -> Result<(), StudyError> {
@@ -161,6 +162,9 @@ pub struct TimeDomainLoadSharing {
     pub stopped_at_s: Option<f64>,
     pub axles: Vec<TimeAxle>,
     pub groups: Vec<TimeGroup>,
+    /// Lateral load transfer of each axle (full vehicle; empty for the half):
+    /// the static value and the standard deviation over the window.
+    pub lateral_transfer: Vec<LateralTransfer>,
     /// Highest conductor Reynolds number per conductor over the whole run
     /// (nonlinear runs only; empty for linear ones), dimensionless.
     pub max_reynolds: Vec<f64>,
@@ -191,15 +195,24 @@ pub fn time_domain_load_sharing(
         length: protocol.length_m,
         seed: protocol.seed,
     };
-    let road = RampIn::over_duration(
-        RandomRoad::synthesize(&spec)?,
-        0.0,
-        protocol.ramp_in_s,
-        protocol.speed,
-    )?;
+    let ramp = |r: RandomRoad| RampIn::over_duration(r, 0.0, protocol.ramp_in_s, protocol.speed);
+    // A full vehicle on tracks of coherence below one runs on the two-track
+    // road (its left track is the single-track road bit for bit).
+    let (roads, track) = if model.n_tracks() == 2 && protocol.coherence != Coherence::One {
+        let two = TwoTrackRoad::synthesize(&spec, &protocol.coherence)?;
+        let track = (0..model.axles.len())
+            .map(|j| model.station_track(j))
+            .collect();
+        (vec![ramp(two.left)?, ramp(two.right)?], track)
+    } else {
+        (
+            vec![ramp(RandomRoad::synthesize(&spec)?)?],
+            vec![0; model.axles.len()],
+        )
+    };
     let positions: Vec<f64> = model.axles.iter().map(|a| a.x).collect();
     let last = positions.iter().copied().fold(0.0, f64::max);
-    let inputs = AxleInputs::new(road, protocol.speed, positions, 0.0)?;
+    let inputs = AxleInputs::with_tracks(roads, track, protocol.speed, positions, 0.0)?;
     let fs = protocol.sample_rate_hz;
     let first = ((protocol.ramp_in_s + last / v + protocol.settling_s) * fs - 1e-9).ceil() as usize;
     let n = (protocol.length_m / v * fs).round() as usize;
@@ -226,6 +239,7 @@ pub fn time_domain_load_sharing(
         stopped_at_s: None,
         axles: Vec::new(),
         groups: Vec::new(),
+        lateral_transfer: Vec::new(),
         max_reynolds: Vec::new(),
         flow_womersley: Vec::new(),
         min_p1_abs_pa: Vec::new(),
@@ -315,6 +329,17 @@ pub fn time_domain_load_sharing(
             dlsc_percent: m.max_dlsc_percent,
             lsc: m.axles.iter().map(|a| a.lsc).collect(),
         });
+    }
+    if model.n_tracks() == 2 {
+        for (a, axle) in model.vehicle.axles.iter().enumerate() {
+            let (l, r) = (2 * a, 2 * a + 1);
+            let t = lateral_transfer(&forces[l], &forces[r], [static_all[l], static_all[r]])?;
+            out.lateral_transfer.push(LateralTransfer {
+                axle: axle.name.clone(),
+                static_percent: 100.0 * t.static_fraction,
+                sigma_percent: 100.0 * t.sigma_fraction,
+            });
+        }
     }
     Ok(out)
 }

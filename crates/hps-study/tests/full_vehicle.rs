@@ -6,8 +6,10 @@
 
 use hps_linear::{linearise, modes, OutputSet, ValveLinearisation};
 use hps_model::{solve_statics, Model, StaticCase, Vehicle, G};
+use hps_road::Coherence;
 use hps_study::{
-    bump_peaks, spectral_load_sharing, BumpSettings, Design, ExactModel, RoadSpectrum, ValveChoice,
+    bump_peaks, spectral_load_sharing, time_domain_load_sharing, BumpSettings, Design, Dynamics,
+    ExactModel, RandomRoadProtocol, RoadSpectrum, ValveChoice,
 };
 
 fn fixture(name: &str) -> Vehicle {
@@ -105,7 +107,9 @@ fn identical_tracks_give_the_half_vehicles_spectral_dlsc() {
             let m = Model::new(&d.apply(v).unwrap()).unwrap();
             let r = spectral_load_sharing(
                 &m,
-                &RoadSpectrum::reference(v).unwrap(),
+                &RoadSpectrum::reference(v)
+                    .unwrap()
+                    .with_coherence(Coherence::One),
                 &ValveChoice::default(),
                 &Default::default(),
             )
@@ -258,4 +262,170 @@ fn a_split_that_leaves_a_strut_pulling_is_refused() {
         e.contains("axles[0].left_load_fraction") && e.contains("FR"),
         "{e}"
     );
+}
+
+/// Two tracks, the factorisation checked against linearity: with a constant
+/// coherence ρ every output spectrum `|H_L|² + |H_R|² + 2ρ Re(H_L H_R*)` is
+/// linear in ρ, so each variance at ρ = 0.3 is `0.7 V(0) + 0.3 V(1)` (to the
+/// quadrature's 1e-6), although the sources carry `√(1 − ρ²)`. The valves
+/// are fixed (tangent) so that ρ changes nothing else. Limit cases: on
+/// identical tracks the symmetric truck has no lateral load transfer; on
+/// uncorrelated ones it has, and the left tandem's DLSC changes (MODEL §6).
+#[test]
+fn two_track_spectra_are_linear_in_a_constant_coherence() {
+    let full = Design::ConductorDiameter(0.02)
+        .apply(&fixture("saglam2016-full.json"))
+        .unwrap();
+    let m = Model::new(&full).unwrap();
+    let road = RoadSpectrum::reference(&full).unwrap();
+    let run = |rho: f64| {
+        let c = Coherence::Table(vec![(0.0, rho), (10.0, rho)]);
+        spectral_load_sharing(
+            &m,
+            &road.with_coherence(c),
+            &ValveChoice::Fixed(ValveLinearisation::Tangent),
+            &Default::default(),
+        )
+        .unwrap()
+    };
+    let (r0, r1, r3) = (run(0.0), run(1.0), run(0.3));
+    let mix = |a: f64, b: f64| 0.7 * a * a + 0.3 * b * b;
+    for i in 0..r0.axles.len() {
+        let (a, b, c) = (
+            r0.axles[i].force_sigma_n,
+            r1.axles[i].force_sigma_n,
+            r3.axles[i].force_sigma_n,
+        );
+        assert!(
+            (c * c - mix(a, b)).abs() <= 1e-6 * mix(a, b),
+            "{}: {c} vs {}",
+            r0.axles[i].name,
+            mix(a, b).sqrt()
+        );
+    }
+    for g in 0..r0.groups.len() {
+        let (a, b, c) = (
+            r0.groups[g].dlsc_percent,
+            r1.groups[g].dlsc_percent,
+            r3.groups[g].dlsc_percent,
+        );
+        assert!((c * c - mix(a, b)).abs() <= 1e-6 * mix(a, b), "{g}: {c}");
+    }
+    for k in 0..r0.lateral_transfer.len() {
+        let (a, b, c) = (
+            r0.lateral_transfer[k].sigma_percent,
+            r1.lateral_transfer[k].sigma_percent,
+            r3.lateral_transfer[k].sigma_percent,
+        );
+        assert!(b <= 1e-6 * a, "identical tracks, axle {k}: LLT sigma {b} %");
+        assert!((c * c - mix(a, b)).abs() <= 1e-6 * mix(a, b), "{k}: {c}");
+        assert!(r0.lateral_transfer[k].static_percent.abs() < 1e-9);
+    }
+    // ρ = 1 through the table equals ρ ≡ 1 (the one-source path).
+    let one = spectral_load_sharing(
+        &m,
+        &road.with_coherence(Coherence::One),
+        &ValveChoice::Fixed(ValveLinearisation::Tangent),
+        &Default::default(),
+    )
+    .unwrap();
+    let left = full
+        .groups
+        .iter()
+        .position(|g| g.name == "tandem-left")
+        .unwrap();
+    let (a, b) = (one.groups[left].dlsc_percent, r1.groups[left].dlsc_percent);
+    assert!((a - b).abs() <= 1e-6 * a, "{a} vs {b}");
+    let c = r0.groups[left].dlsc_percent;
+    assert!((c - a).abs() > 0.02 * a, "uncorrelated tracks: {c} vs {a}");
+}
+
+/// Two tracks in the time domain: the linear model on the synthesised
+/// two-track road (isotropic coherence) against the spectral two-track
+/// analysis under the same valve linearisation (the stochastic fixed point
+/// on that road). Every bin of both synthesised tracks has the class's
+/// power and the co-spectrum ρ G_d exactly, so the DLC and the lateral
+/// load transfer σ (linear in the forces) agree to 1e-3 (what is left is
+/// leakage of the 1000 m window, found about 1e-5); the DLSC, which the
+/// time domain takes as the exact ratio n F_i / Σ F and the spectral
+/// analysis to first order, to 2 % (found 0.1-0.5 %).
+#[test]
+fn two_track_time_domain_matches_the_spectral_analysis() {
+    let full = Design::ConductorDiameter(0.02)
+        .apply(&fixture("saglam2016-full.json"))
+        .unwrap();
+    let m = Model::new(&full).unwrap();
+    let road = RoadSpectrum::reference(&full).unwrap();
+    assert!(matches!(road.coherence, Coherence::Isotropic { .. }));
+    let sp =
+        spectral_load_sharing(&m, &road, &ValveChoice::default(), &Default::default()).unwrap();
+    let valve = sp.stochastic.as_ref().unwrap().valve.clone();
+    let td = time_domain_load_sharing(
+        &m,
+        &RandomRoadProtocol::new(&road, 11),
+        &Dynamics::Linear(valve),
+    )
+    .unwrap();
+    assert!(td.finished, "{}", td.status);
+    let rel = |a: f64, b: f64| (a - b).abs() / b;
+    for (a, b) in sp.axles.iter().zip(&td.axles) {
+        assert!(
+            rel(b.dlc_percent, a.dlc_percent) < 1e-3,
+            "{}: DLC time {} vs spectral {}",
+            a.name,
+            b.dlc_percent,
+            a.dlc_percent
+        );
+    }
+    for (a, b) in sp.groups.iter().zip(&td.groups) {
+        assert!(
+            rel(b.dlsc_percent, a.dlsc_percent) < 0.02,
+            "{}: DLSC time {} vs spectral {}",
+            a.name,
+            b.dlsc_percent,
+            a.dlsc_percent
+        );
+    }
+    for (a, b) in sp.lateral_transfer.iter().zip(&td.lateral_transfer) {
+        assert!(
+            rel(b.sigma_percent, a.sigma_percent) < 1e-3,
+            "{}: LLT time {} vs spectral {}",
+            a.axle,
+            b.sigma_percent,
+            a.sigma_percent
+        );
+    }
+}
+
+/// Random-road DLSC (nonlinear): the full vehicle on identical tracks
+/// gives the half vehicle's tandem DLSC, to the integrator's tolerance
+/// (1e-6 relative at rtol 1e-9; 300 m of road).
+#[test]
+fn identical_tracks_give_the_half_vehicles_random_road_dlsc() {
+    let (half, full) = (fixture("saglam2016.json"), fixture("saglam2016-full.json"));
+    let d = Design::ConductorDiameter(0.02);
+    let run = |v: &Vehicle| {
+        let m = Model::new(&d.apply(v).unwrap()).unwrap();
+        let road = RoadSpectrum::reference(v)
+            .unwrap()
+            .with_coherence(Coherence::One);
+        let sim = hps_sim::SimSettings {
+            rtol: 1e-9,
+            ..Default::default()
+        };
+        let p = RandomRoadProtocol {
+            length_m: 300.0,
+            ..RandomRoadProtocol::new(&road, 5)
+        };
+        let td = time_domain_load_sharing(&m, &p, &Dynamics::Nonlinear(sim)).unwrap();
+        assert!(td.finished, "{}", td.status);
+        td
+    };
+    let (h, f) = (run(&half), run(&full));
+    let a = h.groups[0].dlsc_percent;
+    for name in ["tandem-left", "tandem"] {
+        let g = full.groups.iter().position(|g| g.name == name).unwrap();
+        let b = f.groups[g].dlsc_percent;
+        assert!((a - b).abs() <= 1e-6 * a, "{name}: {a} vs {b}");
+    }
 }

@@ -62,6 +62,7 @@ fn table3_dlsc(d: Design, class: RoadClass, kmh: f64, s: &SizingSettings) -> f64
         class,
         band: s.band,
         speed: Speed::from_kmh(kmh).unwrap(),
+        coherence: hps_road::Coherence::One,
     };
     spectral_load_sharing(
         &model(d),
@@ -440,6 +441,7 @@ fn road(s: &SizingSettings, kmh: f64) -> RoadSpectrum {
         class: s.road_class,
         band: s.band,
         speed: Speed::from_kmh(kmh).unwrap(),
+        coherence: hps_road::Coherence::One,
     }
 }
 
