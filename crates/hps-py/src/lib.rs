@@ -240,7 +240,13 @@ fn simulate_bump<'py>(
     length_m: f64,
 ) -> PyResult<(Vec<String>, Bound<'py, PyBytes>)> {
     simulated(py, vehicle, &design, rtol, sample_rate_hz, |model| {
-        simulate_cmd::bump_inputs(model, speed_kmh, height_m, length_m)
+        simulate_cmd::bump_inputs(
+            model,
+            speed_kmh,
+            height_m,
+            length_m,
+            simulate_cmd::BumpWidth::Both,
+        )
     })
 }
 
@@ -265,7 +271,7 @@ fn simulate_road<'py>(
             length: distance_m,
             seed,
         };
-        simulate_cmd::road_inputs(model, &spec, speed_kmh)
+        simulate_cmd::road_inputs(model, &spec, speed_kmh, None)
     })
 }
 

@@ -808,3 +808,45 @@ pub fn bump_protocol(
     let inputs = AxleInputs::new(bump, speed, positions, -lead_in * v)?;
     Ok((inputs, t_end))
 }
+
+/// [`bump_protocol`] with the bump under the wheels of one road track only
+/// (`Some(0)` left, `Some(1)` right; the other track flat: a one-sided bump
+/// of a full vehicle, MODEL.md §6) or under every wheel (`None`).
+///
+/// # Errors
+/// Those of [`bump_protocol`]; [`SimError::Setting`] for a track the
+/// vehicle does not have (a half vehicle has one).
+pub fn bump_protocol_on_track(
+    model: &Model,
+    bump: SpeedBump,
+    track: Option<usize>,
+    speed: Speed,
+    lead_in: f64,
+    settle: f64,
+) -> Result<(AxleInputs<Option<SpeedBump>>, f64), SimError> {
+    let (inputs, t_end) = bump_protocol(model, bump, speed, lead_in, settle)?;
+    let n = model.axles.len();
+    let (roads, tracks) =
+        match track {
+            None => (vec![Some(bump)], vec![0; n]),
+            Some(t) if t < model.n_tracks() && model.n_tracks() == 2 => {
+                let mut roads = vec![None, None];
+                roads[t] = Some(bump);
+                (roads, (0..n).map(|j| model.station_track(j)).collect())
+            }
+            Some(t) => return Err(SimError::Setting {
+                field: "bump track",
+                value: t as f64,
+                expected:
+                    "0 (left) or 1 (right) on a full-layout vehicle (a half vehicle has one track)",
+            }),
+        };
+    let inputs = AxleInputs::with_tracks(
+        roads,
+        tracks,
+        speed,
+        inputs.axle_positions().to_vec(),
+        inputs.front_start(),
+    )?;
+    Ok((inputs, t_end))
+}

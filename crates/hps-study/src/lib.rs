@@ -22,6 +22,7 @@ mod design;
 mod error;
 mod exact;
 mod response;
+pub use response::{track_response, TrackResponse};
 mod road;
 mod sizing;
 mod spectral;

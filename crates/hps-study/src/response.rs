@@ -158,3 +158,63 @@ pub(crate) fn frequency_band(road: &RoadSpectrum) -> Result<FrequencyBand, Study
     let (lo, hi) = road.band_hz();
     Ok(FrequencyBand::new(lo, hi)?)
 }
+
+/// The tyre-force response of a full vehicle to each road track at one
+/// speed (MODEL §6): `H_s,i(f) = Σ_{j on track s} G_ij(j2πf) e^{−j2πf x_j/V}`,
+/// N/m, for every wheel station `i` (`left[i][k]`, `right[i][k]` at
+/// `freq_hz[k]`). For a half vehicle `right` is empty (one track).
+#[derive(Clone, Debug)]
+pub struct TrackResponse {
+    /// The wheel stations (outputs), in the model's order.
+    pub stations: Vec<String>,
+    pub freq_hz: Vec<f64>,
+    pub left: Vec<Vec<c64>>,
+    pub right: Vec<Vec<c64>>,
+}
+
+/// [`TrackResponse`] of `model` under `valve` at `speed` over `grid`.
+///
+/// # Errors
+/// Those of the linearisation and the frequency response.
+pub fn track_response(
+    model: &hps_model::Model,
+    valve: &hps_linear::ValveLinearisation,
+    speed: hps_road::Speed,
+    grid: &hps_frf::FrequencyGrid,
+) -> Result<TrackResponse, StudyError> {
+    let exact = crate::ExactModel::new(
+        model,
+        valve,
+        hps_linear::OutputSet::tyre_forces_only(),
+        None,
+    )?;
+    let ev = exact.evaluator_for_grid(grid)?;
+    let (no, ni) = (ev.outputs().len(), ev.inputs().len());
+    let mut g = Mat::zeros(no, ni);
+    let mut scratch = ev.scratch();
+    let nt = model.n_tracks();
+    let mut h = vec![vec![vec![c64::new(0.0, 0.0); grid.len()]; no]; nt];
+    for (k, &f) in grid.freq_hz().iter().enumerate() {
+        let omega = 2.0 * PI * f;
+        ev.eval_with(omega, &mut g, &mut scratch)?;
+        for j in 0..ni {
+            let shift = c64::from_polar(1.0, -omega * model.axles[j].x / speed.mps());
+            let s = model.station_track(j);
+            for (i, hi) in h[s].iter_mut().enumerate() {
+                hi[k] += g[(i, j)] * shift;
+            }
+        }
+    }
+    let right = if nt == 2 {
+        h.pop().unwrap_or_default()
+    } else {
+        Vec::new()
+    };
+    let left = h.pop().unwrap_or_default();
+    Ok(TrackResponse {
+        stations: model.axles.iter().map(|a| a.name.clone()).collect(),
+        freq_hz: grid.freq_hz().to_vec(),
+        left,
+        right,
+    })
+}

@@ -12,7 +12,7 @@ use faer::c64;
 use hps_linear::{OutputSet, ValveLinearisation};
 
 use crate::exact::ExactModel;
-use hps_metrics::{spectral_metrics, QuadConfig, SpectralConfig};
+use hps_metrics::{integrate, spectral_metrics, QuadConfig, SpectralConfig};
 use hps_model::Model;
 use serde::Serialize;
 
@@ -144,12 +144,11 @@ pub fn spectral_load_sharing(
     };
     let np = pairs.len();
 
-    // Per-axle statistics, the valve flows and the lateral transfers in one
-    // quadrature: every axle is treated as one group, whose group-level DLS
-    // fields are not used.
+    // Per-axle statistics and the valve flows in one quadrature: every axle
+    // is treated as one group, whose group-level DLS fields are not used.
     let per_axle = {
         let cfg = SpectralConfig {
-            n_extra: nu + np,
+            n_extra: nu,
             ..config.clone()
         };
         spectral_metrics(
@@ -161,11 +160,7 @@ pub fn spectral_load_sharing(
                 for s in 0..ns {
                     let a = &all[s * no..(s + 1) * no];
                     h[s * na..(s + 1) * na].copy_from_slice(&a[..na]);
-                    let e = &mut extra[s * (nu + np)..(s + 1) * (nu + np)];
-                    e[..nu].copy_from_slice(&a[na..]);
-                    for (k, &(l, r)) in pairs.iter().enumerate() {
-                        e[nu + k] = (a[l] - a[r]) / (static_all[l] + static_all[r]);
-                    }
+                    extra[s * nu..(s + 1) * nu].copy_from_slice(&a[na..]);
                 }
             },
         )
@@ -202,6 +197,39 @@ pub fn spectral_load_sharing(
             dlsc_percent: m.max_dlsc_percent,
         });
     }
+    // The lateral transfers in a quadrature of their own: on identical
+    // tracks a symmetric truck has none, and a variance that is zero to
+    // rounding cannot meet a relative tolerance, so these channels also
+    // have an absolute one (σ to 1e-7 of the axle load).
+    let lateral = if np > 0 {
+        let q = integrate(
+            |f, out: &mut [f64]| {
+                resp.eval(f, &mut all);
+                let g = road.psd(f);
+                out.iter_mut().for_each(|o| *o = 0.0);
+                for s in 0..ns {
+                    let a = &all[s * no..(s + 1) * no];
+                    for (o, &(l, r)) in out.iter_mut().zip(&pairs) {
+                        *o += ((a[l] - a[r]) / (static_all[l] + static_all[r])).norm_sqr() * g;
+                    }
+                }
+            },
+            np,
+            band.f_min_hz(),
+            band.f_max_hz(),
+            &config.hints_hz,
+            &QuadConfig {
+                abs_tol: 1e-14,
+                ..quad.clone()
+            },
+        )
+        .map_err(|e| resp.explain(e))?;
+        converged &= q.status.converged;
+        evals += q.status.n_evals;
+        q.values
+    } else {
+        Vec::new()
+    };
     if let Some(e) = resp.error.take() {
         return Err(StudyError::Frf(e));
     }
@@ -225,20 +253,21 @@ pub fn spectral_load_sharing(
             })
             .collect(),
         units: model.units.iter().map(|u| u.name.clone()).collect(),
-        valve_flow_sigma_m3_per_s: per_axle.extra[..nu]
+        valve_flow_sigma_m3_per_s: per_axle
+            .extra
             .iter()
             .map(|c| c.variance.max(0.0).sqrt())
             .collect(),
         groups,
         lateral_transfer: pairs
             .iter()
-            .zip(&per_axle.extra[nu..])
+            .zip(&lateral)
             .enumerate()
-            .map(|(a, (&(l, r), c))| LateralTransfer {
+            .map(|(a, (&(l, r), v))| LateralTransfer {
                 axle: model.vehicle.axles[a].name.clone(),
                 static_percent: 100.0 * (static_all[l] - static_all[r])
                     / (static_all[l] + static_all[r]),
-                sigma_percent: 100.0 * c.variance.max(0.0).sqrt(),
+                sigma_percent: 100.0 * v.max(0.0).sqrt(),
             })
             .collect(),
         quadrature_converged: converged,

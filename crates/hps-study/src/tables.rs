@@ -7,7 +7,7 @@
 use hps_metrics::QuadConfig;
 use hps_model::{Model, Vehicle};
 use hps_road::{Band, RoadClass, Speed, SpeedBump};
-use hps_sim::{bump_protocol, simulate, SimSettings, REYNOLDS_LIMIT};
+use hps_sim::{bump_protocol_on_track, simulate, SimSettings, REYNOLDS_LIMIT};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -52,6 +52,9 @@ pub struct BumpSettings {
     pub settle_s: f64,
     /// Integrator and diagnostics settings [hps-sim defaults].
     pub sim: SimSettings,
+    /// The bump under one road track only (0 left, 1 right: a full
+    /// vehicle's one-sided bump) [`None`: every wheel].
+    pub track: Option<usize>,
 }
 
 impl Default for BumpSettings {
@@ -63,6 +66,7 @@ impl Default for BumpSettings {
             lead_in_s: 0.5,
             settle_s: 4.0,
             sim: SimSettings::default(),
+            track: None,
         }
     }
 }
@@ -125,9 +129,10 @@ pub fn bump_peaks(
     settings: &BumpSettings,
 ) -> Result<Table2Row, StudyError> {
     let bump = SpeedBump::new(settings.height_m, settings.length_m)?;
-    let (inputs, t_end) = bump_protocol(
+    let (inputs, t_end) = bump_protocol_on_track(
         model,
         bump,
+        settings.track,
         settings.speed,
         settings.lead_in_s,
         settings.settle_s,
@@ -313,6 +318,9 @@ pub struct Table3 {
     pub band_cycles_per_m: [f64; 2],
     pub seed: u64,
     pub length_m: f64,
+    /// Coherence of a full vehicle's two tracks (absent for a half vehicle).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coherence: Option<String>,
     /// Cells in design-major order: every speed of the first design, then the next.
     pub cells: Vec<Table3Cell>,
 }
@@ -418,6 +426,13 @@ pub fn table3(
         road_class: settings.class.letter().to_string(),
         band_cycles_per_m: [settings.band.n_min(), settings.band.n_max()],
         seed: settings.seed,
+        coherence: base.road_track_spacing_m().map(|_| {
+            settings
+                .coherence
+                .clone()
+                .unwrap_or_else(|| crate::default_coherence(base))
+                .describe()
+        }),
         length_m: settings.length_m,
         cells,
     })

@@ -330,3 +330,68 @@ mod tests {
         assert!("5,1e6".parse::<BoundsMm>().unwrap_err().contains("mm"));
     }
 }
+
+/// A `--coherence` of the two wheel tracks (MODEL.md §6), as typed:
+/// `isotropic` (Robson's, with the vehicle's track spacing), `one`
+/// (identical tracks) or the path of a `wavenumber_cycles_per_m,coherence`
+/// CSV table. Resolved against the vehicle by [`CoherenceArg::resolve`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum CoherenceArg {
+    Isotropic,
+    One,
+    Table(std::path::PathBuf),
+}
+
+impl FromStr for CoherenceArg {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "isotropic" => Ok(CoherenceArg::Isotropic),
+            "one" => Ok(CoherenceArg::One),
+            "" => Err(
+                "expected `isotropic`, `one` or the path of a wavenumber_cycles_per_m,coherence CSV"
+                    .into(),
+            ),
+            path => Ok(CoherenceArg::Table(path.into())),
+        }
+    }
+}
+
+impl CoherenceArg {
+    /// The coherence for `vehicle`; `None` when no flag was given (the
+    /// vehicle's default, [`hps_study::default_coherence`]).
+    ///
+    /// # Errors
+    /// A coherence other than `one` for a half vehicle (it runs on one
+    /// track), a table that cannot be read or that is not a coherence in
+    /// [0, 1] (naming the file, the row and the value).
+    pub fn resolve(
+        arg: Option<&CoherenceArg>,
+        vehicle: &hps_model::Vehicle,
+    ) -> Result<Option<hps_road::Coherence>> {
+        let Some(arg) = arg else {
+            return Ok(None);
+        };
+        let Some(track_m) = vehicle.road_track_spacing_m() else {
+            if *arg != CoherenceArg::One {
+                anyhow::bail!(
+                    "--coherence: vehicle {:?} is a half vehicle (one side on one track); a coherence of two tracks needs \"layout\": \"full\"",
+                    vehicle.name
+                );
+            }
+            return Ok(Some(hps_road::Coherence::One));
+        };
+        Ok(Some(match arg {
+            CoherenceArg::Isotropic => hps_road::Coherence::Isotropic { track_m },
+            CoherenceArg::One => hps_road::Coherence::One,
+            CoherenceArg::Table(path) => {
+                let text = std::fs::read_to_string(path).with_context(|| {
+                    format!("--coherence: cannot read the table {}", path.display())
+                })?;
+                hps_road::Coherence::from_csv(&text)
+                    .with_context(|| format!("--coherence: invalid table {}", path.display()))?
+            }
+        }))
+    }
+}

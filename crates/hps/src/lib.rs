@@ -20,6 +20,7 @@ pub mod progress;
 pub mod report_beyond;
 pub mod report_calibration;
 pub mod report_cmd;
+pub mod report_full;
 pub mod report_summary;
 pub mod simulate_cmd;
 pub mod ss_file;

@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use hps_linear::{linearise, modes, OutputSet};
 use hps_model::{solve_statics, Model, StaticCase, Vehicle};
 use hps_report::{Block, Cell, Page, Section, Table};
@@ -49,6 +49,11 @@ pub struct Args {
     /// out, with a note.
     #[arg(long)]
     pub designs: Option<crate::args::Designs>,
+    /// A full-layout vehicle (MODEL.md 6) only: an alternative
+    /// interconnection of the same truck (same units and groups) to compare
+    /// with, e.g. fixtures/saglam2016-full-diagonal.json.
+    #[arg(long, value_name = "VEHICLE.json")]
+    pub compare: Option<PathBuf>,
 }
 
 /// Files of the report, by relative path.
@@ -128,7 +133,7 @@ struct StaticsJson {
     tandem_lsc: Vec<f64>,
 }
 
-fn parameter_table(v: &Vehicle) -> Result<Table> {
+pub(crate) fn parameter_table(v: &Vehicle) -> Result<Table> {
     let mut t = Table::new(["field", "value", "source"])?;
     let json = serde_json::to_value(v)?;
     let mut leaves = Vec::new();
@@ -233,7 +238,7 @@ fn modal_table(
     Ok((t, by_design))
 }
 
-fn equilibrium_table(m: &Model) -> Result<Table> {
+pub(crate) fn equilibrium_table(m: &Model) -> Result<Table> {
     let mut t = Table::new([
         "unit",
         "static_tyre_force_kn",
@@ -1168,6 +1173,34 @@ pub fn run(a: Args) -> Result<()> {
     // Refuse a target of the wrong kind before the long computation.
     io::check_folder_target(&a.out).with_context(|| format!("--out {}", a.out.display()))?;
     let vehicle = io::read_vehicle(&a.vehicle)?;
+    if vehicle.layout == hps_model::vehicle::Layout::Full {
+        if a.designs.is_some() || a.spectral_only {
+            bail!("hps report: --designs and --spectral-only apply to a half-layout vehicle; a full-layout report studies the files' own interconnections");
+        }
+        let compare = a
+            .compare
+            .as_ref()
+            .map(|p| Ok::<_, anyhow::Error>((io::read_vehicle(p)?, p.display().to_string())))
+            .transpose()?;
+        let base = a.law.apply(&vehicle);
+        let compare = compare.map(|(v, p)| (a.law.apply(&v), p));
+        let (files, _) = crate::report_full::build(
+            &base,
+            &a.vehicle.display().to_string(),
+            compare.as_ref().map(|(v, p)| (v, p.as_str())),
+        )?;
+        let n = write(&a.out, files)?;
+        outln!(
+            "wrote {n} files to {} in {:.1} s; open {}",
+            a.out.display(),
+            t0.elapsed().as_secs_f64(),
+            a.out.join("index.html").display()
+        );
+        return Ok(());
+    }
+    if a.compare.is_some() {
+        bail!("hps report: --compare applies to a full-layout vehicle (\"layout\": \"full\", MODEL.md 6)");
+    }
     let solves = hps_study::SizingSettings::default().study_solves(REPORT_FRONT_POINTS)
         + crate::report_beyond::full_law_sizing_settings().study_solves(REPORT_FRONT_POINTS);
     let bar = crate::progress::Bar::new(solves, 2);

@@ -20,10 +20,7 @@ use hps_report::{
 use hps_road::{
     AxleInputs, MeasuredRoad, RampIn, RandomRoad, RandomRoadSpec, RoadProfile, Speed, SpeedBump,
 };
-use hps_sim::{
-    bump_protocol, sample_count, simulate_into, RunReport, Sample, SampleSink, SimSettings,
-    SinkError,
-};
+use hps_sim::{sample_count, simulate_into, RunReport, Sample, SampleSink, SimSettings, SinkError};
 
 use crate::design::{check_streamed_samples, in_range, lim, ranged, DesignArgs};
 use crate::io::{self, StagedFile};
@@ -67,6 +64,10 @@ pub struct BumpArgs {
     /// Bump length L_b, m.
     #[arg(long, default_value_t = 1.0, value_parser = ranged(lim::BUMP_LENGTH_M))]
     pub length_m: f64,
+    /// Which wheels cross the bump: both (full width) or only the left or
+    /// the right track's (a full-layout vehicle; MODEL.md §6).
+    #[arg(long, value_enum, default_value_t = BumpWidth::Both)]
+    pub side: BumpWidth,
 }
 
 #[derive(clap::Args)]
@@ -88,9 +89,15 @@ pub struct RoadArgs {
     /// Spatial band n_min,n_max, cycles/m.
     #[arg(long, default_value = "0.01,0.5", value_name = "NMIN,NMAX")]
     pub band_cycles_per_m: crate::args::BandArg,
-    /// A measured road (`distance_m,height_m` CSV) instead of a synthetic one.
+    /// A measured road (`distance_m,height_m` CSV; for a full-layout vehicle
+    /// also `distance_m,left_height_m,right_height_m`) instead of a synthetic one.
     #[arg(long)]
     pub profile_csv: Option<PathBuf>,
+    /// Coherence of the two tracks of a full-layout vehicle's synthetic road:
+    /// `isotropic` (the default, with the vehicle's track spacing), `one`
+    /// (identical tracks) or a `wavenumber_cycles_per_m,coherence` CSV.
+    #[arg(long, value_name = "isotropic|one|FILE")]
+    pub coherence: Option<crate::args::CoherenceArg>,
 }
 
 /// Parses `n_min,n_max` (cycles/m).
@@ -111,36 +118,88 @@ pub fn sim_settings(rtol: f64, sample_rate_hz: f64) -> Result<SimSettings> {
     })
 }
 
+/// Which wheels cross a bump.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BumpWidth {
+    /// Every wheel (the paper's bump).
+    Both,
+    /// The left track's wheels only.
+    Left,
+    /// The right track's wheels only.
+    Right,
+}
+
 /// `simulate bump`'s protocol (MODEL.md §3.9): the axle inputs over a
-/// `height_m × length_m` bump at `speed_kmh`, and the run's end time, s.
+/// `height_m × length_m` bump at `speed_kmh` under the wheels of `width`
+/// (the other track flat), and the run's end time, s.
+///
+/// # Errors
+/// Values out of range; a one-sided bump for a half vehicle (one track).
 pub fn bump_inputs(
     model: &Model,
     speed_kmh: f64,
     height_m: f64,
     length_m: f64,
-) -> Result<(AxleInputs<SpeedBump>, f64)> {
+    width: BumpWidth,
+) -> Result<(AxleInputs<Option<SpeedBump>>, f64)> {
     in_range("--speed-kmh", speed_kmh, lim::BUMP_SPEED_KMH)?;
     in_range("--height-m", height_m, lim::BUMP_HEIGHT_M)?;
     in_range("--length-m", length_m, lim::BUMP_LENGTH_M)?;
     let speed = Speed::from_kmh(speed_kmh).with_context(|| format!("--speed-kmh = {speed_kmh}"))?;
     let bump = SpeedBump::new(height_m, length_m).context("--height-m / --length-m")?;
-    Ok(bump_protocol(model, bump, speed, 0.5, 4.0)?)
+    let track = match width {
+        BumpWidth::Both => None,
+        _ if model.n_tracks() == 1 => bail!(
+            "--side {}: vehicle {:?} is a half vehicle (one side on one track); a one-sided bump needs \"layout\": \"full\"",
+            if width == BumpWidth::Left { "left" } else { "right" },
+            model.vehicle.name
+        ),
+        BumpWidth::Left => Some(0),
+        BumpWidth::Right => Some(1),
+    };
+    Ok(hps_sim::bump_protocol_on_track(
+        model, bump, track, speed, 0.5, 4.0,
+    )?)
+}
+
+/// The road track of each wheel station of `model`.
+pub fn track_of(model: &Model) -> Vec<usize> {
+    (0..model.axles.len())
+        .map(|j| model.station_track(j))
+        .collect()
 }
 
 /// `simulate road`'s synthetic road: an ISO 8608 road of `spec`, ramped in
-/// over 3 s, at `speed_kmh`; the axle inputs and the run's end time, s.
+/// over 3 s, at `speed_kmh`; for a full vehicle two tracks of `coherence`
+/// (`None`: the vehicle's default); the axle inputs and the run's end time, s.
 pub fn road_inputs(
     model: &Model,
     spec: &RandomRoadSpec,
     speed_kmh: f64,
+    coherence: Option<&hps_road::Coherence>,
 ) -> Result<(AxleInputs<RampIn<RandomRoad>>, f64)> {
     in_range("--speed-kmh", speed_kmh, lim::ROAD_SPEED_KMH)?;
     in_range("--distance-m", spec.length, lim::DISTANCE_M)?;
     let speed = Speed::from_kmh(speed_kmh).with_context(|| format!("--speed-kmh = {speed_kmh}"))?;
     let positions: Vec<f64> = model.axles.iter().map(|x| x.x).collect();
     let t_end = 6.0 + spec.length / speed.mps() + positions_last(model) / speed.mps();
-    let road = RampIn::over_duration(RandomRoad::synthesize(spec)?, 0.0, 3.0, speed)?;
-    Ok((AxleInputs::new(road, speed, positions, 0.0)?, t_end))
+    let coherence = coherence
+        .cloned()
+        .unwrap_or_else(|| hps_study::default_coherence(&model.vehicle));
+    let ramp = |r: RandomRoad| RampIn::over_duration(r, 0.0, 3.0, speed);
+    let (roads, track) = if model.n_tracks() == 2 && coherence != hps_road::Coherence::One {
+        let two = hps_road::TwoTrackRoad::synthesize(spec, &coherence)?;
+        (vec![ramp(two.left)?, ramp(two.right)?], track_of(model))
+    } else {
+        (
+            vec![ramp(RandomRoad::synthesize(spec)?)?],
+            vec![0; positions.len()],
+        )
+    };
+    Ok((
+        AxleInputs::with_tracks(roads, track, speed, positions, 0.0)?,
+        t_end,
+    ))
 }
 
 /// A run's histories in memory: the CSV's columns ([`history_headers`])
@@ -224,7 +283,7 @@ pub fn run(which: Which) -> Result<()> {
     match which {
         Which::Bump(a) => {
             let (vehicle, model, s, _) = prepare(&a.common, a.speed_kmh)?;
-            let (inputs, t_end) = bump_inputs(&model, a.speed_kmh, a.height_m, a.length_m)?;
+            let (inputs, t_end) = bump_inputs(&model, a.speed_kmh, a.height_m, a.length_m, a.side)?;
             check_streamed_samples("simulate bump", t_end, s.sample_rate_hz)?;
             let markers = model
                 .axles
@@ -238,11 +297,16 @@ pub fn run(which: Which) -> Result<()> {
                 })
                 .collect();
             let caption = format!(
-                "{}: {:.0} km/h over a {:.0} mm x {:.2} m bump",
+                "{}: {:.0} km/h over a {:.0} mm x {:.2} m bump{}",
                 vehicle.name,
                 a.speed_kmh,
                 a.height_m * 1e3,
-                a.length_m
+                a.length_m,
+                match a.side {
+                    BumpWidth::Both => "",
+                    BumpWidth::Left => " under the left wheels",
+                    BumpWidth::Right => " under the right wheels",
+                }
             );
             let run = Streamed {
                 model: &model,
@@ -260,10 +324,25 @@ pub fn run(which: Which) -> Result<()> {
                 let positions: Vec<f64> = model.axles.iter().map(|x| x.x).collect();
                 let text = std::fs::read_to_string(path)
                     .with_context(|| format!("cannot read road profile {}", path.display()))?;
-                let road = MeasuredRoad::from_csv(&text)
+                let roads = MeasuredRoad::tracks_from_csv(&text)
                     .with_context(|| format!("invalid road profile {}", path.display()))?;
-                let (x0, x1) = road.range();
-                let inputs = AxleInputs::new(road, speed, positions.clone(), x0)?;
+                if roads.len() > model.n_tracks() {
+                    bail!(
+                        "invalid road profile {}: two height columns (left and right tracks), but vehicle {:?} is a half vehicle on one track; give distance_m,height_m",
+                        path.display(),
+                        vehicle.name
+                    );
+                }
+                if a.coherence.is_some() {
+                    bail!("--coherence applies to a synthetic road, not to a measured one (--profile-csv)");
+                }
+                let (x0, x1) = roads[0].range();
+                let track = if roads.len() == 2 {
+                    track_of(&model)
+                } else {
+                    vec![0; positions.len()]
+                };
+                let inputs = AxleInputs::with_tracks(roads, track, speed, positions.clone(), x0)?;
                 let t_end =
                     (x1 - x0 + positions.last().copied().unwrap_or(0.0)) / speed.mps() + 3.0;
                 check_streamed_samples(
@@ -293,10 +372,19 @@ pub fn run(which: Which) -> Result<()> {
                 length: a.distance_m,
                 seed: a.seed,
             };
-            let (inputs, t_end) = road_inputs(&model, &spec, a.speed_kmh)?;
+            let coherence = crate::args::CoherenceArg::resolve(a.coherence.as_ref(), &vehicle)?;
+            let (inputs, t_end) = road_inputs(&model, &spec, a.speed_kmh, coherence.as_ref())?;
             check_streamed_samples("simulate road", t_end, s.sample_rate_hz)?;
+            let tracks = if model.n_tracks() == 2 {
+                let c = coherence
+                    .clone()
+                    .unwrap_or_else(|| hps_study::default_coherence(&vehicle));
+                format!(", two tracks of coherence {}", c.describe())
+            } else {
+                String::new()
+            };
             let caption = format!(
-                "{}: ISO 8608 class {} ({}-{} cycles/m, seed {}) at {:.0} km/h",
+                "{}: ISO 8608 class {} ({}-{} cycles/m, seed {}) at {:.0} km/h{tracks}",
                 vehicle.name,
                 spec.class.letter(),
                 spec.band.n_min(),

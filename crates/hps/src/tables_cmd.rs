@@ -61,6 +61,10 @@ pub struct Table3Args {
     /// Spectral only: skip the nonlinear time-domain runs.
     #[arg(long)]
     pub spectral_only: bool,
+    /// Coherence of the two tracks of a full-layout vehicle: `isotropic` (the
+    /// default, with the vehicle's track spacing), `one` or a CSV table.
+    #[arg(long, value_name = "isotropic|one|FILE")]
+    pub coherence: Option<crate::args::CoherenceArg>,
     #[command(flatten)]
     pub law: ConductorLawArgs,
     /// Also write the table as CSV to this file.
@@ -227,20 +231,26 @@ pub fn table3_settings(
 
 pub fn run3(a: Table3Args) -> Result<()> {
     let vehicle = base(&a.vehicle, &a.law)?;
-    let settings = table3_settings(
-        a.class,
-        a.band_cycles_per_m.0,
-        &a.speeds_kmh.0,
-        a.seed,
-        a.distance_m,
-        a.spectral_only,
-    )?;
+    let settings = Table3Settings {
+        coherence: crate::args::CoherenceArg::resolve(a.coherence.as_ref(), &vehicle)?,
+        ..table3_settings(
+            a.class,
+            a.band_cycles_per_m.0,
+            &a.speeds_kmh.0,
+            a.seed,
+            a.distance_m,
+            a.spectral_only,
+        )?
+    };
     let t = table3(&vehicle, &a.designs.0, &settings)?;
     let table = table3_table(&t)?;
     outln!(
         "Table 3: tandem DLSC on an ISO 8608 class {} road, {}-{} cycles/m, D = {} m, seed {} (spectral: stochastic valve linearisation at each speed)",
         t.road_class, t.band_cycles_per_m[0], t.band_cycles_per_m[1], t.length_m, t.seed
     );
+    if let Some(c) = &t.coherence {
+        outln!("two tracks (full vehicle), coherence {c}");
+    }
     crate::out::print(&hps_report::aligned_text(&table, 4));
     let (s, td) = table3_rms(&t);
     if let Some(s) = s {

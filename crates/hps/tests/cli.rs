@@ -607,3 +607,96 @@ fn bad_full_vehicle_files_fail_with_the_field_named() {
         "groups[1].axles[1] = M",
     );
 }
+
+/// Bad two-track inputs (MODEL.md §6): a coherence table outside [0, 1] or
+/// not a table, a coherence or a one-sided bump for a half vehicle, a
+/// two-track measured road for a half vehicle, a track spacing in a
+/// half-layout file: an error naming the flag or field and the value,
+/// exit 1, and no output folder.
+#[test]
+fn bad_two_track_inputs_fail_with_the_flag_named_and_write_nothing() {
+    let dir = tmp("two-track");
+    let full = dir.join("full.json");
+    std::fs::write(&full, FULL).unwrap();
+    let half = dir.join("half.json");
+    std::fs::write(&half, PAPER).unwrap();
+    let above = dir.join("above.csv");
+    std::fs::write(
+        &above,
+        "wavenumber_cycles_per_m,coherence\n0.01,1\n0.1,1.3\n",
+    )
+    .unwrap();
+    let not_table = dir.join("not-table.csv");
+    std::fs::write(&not_table, "n,rho\n0.01,1\n").unwrap();
+    let two = dir.join("two.csv");
+    std::fs::write(
+        &two,
+        "distance_m,left_height_m,right_height_m\n0,0,0\n10,0.01,0\n20,0,0\n",
+    )
+    .unwrap();
+    fn road<'a>(v: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {
+        let mut a = vec![
+            "simulate",
+            "road",
+            s(v),
+            "--speed-kmh",
+            "60",
+            "--distance-m",
+            "100",
+        ];
+        a.extend_from_slice(extra);
+        a
+    }
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            road(&full, &["--coherence", s(&above)]),
+            "row 2: 1.3: expected a coherence in [0, 1]",
+        ),
+        (road(&full, &["--coherence", s(&not_table)]), "header"),
+        (
+            road(&full, &["--coherence", "missing.csv"]),
+            "cannot read the table missing.csv",
+        ),
+        (
+            road(&half, &["--coherence", "isotropic"]),
+            "is a half vehicle (one side on one track)",
+        ),
+        (
+            road(&half, &["--profile-csv", s(&two)]),
+            "two height columns (left and right tracks)",
+        ),
+        (
+            vec!["simulate", "bump", s(&half), "--side", "left"],
+            "--side left",
+        ),
+    ];
+    for (mut args, needle) in cases {
+        let out_dir = dir.join("out");
+        args.extend_from_slice(&["--out", s(&out_dir)]);
+        let o = hps(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(
+            err.contains(needle),
+            "{args:?}: expected `{needle}` in {err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(!out_dir.exists(), "{args:?} wrote {}", out_dir.display());
+    }
+    expect_failure(
+        &PAPER.replacen(
+            "\"speed_m_per_s\": 25.0",
+            "\"speed_m_per_s\": 25.0,\n \"track_spacing_m\": 1.9",
+            1,
+        ),
+        "reference_road.track_spacing_m = 1.9: expected no value in a half-layout file",
+    );
+    expect_failure(
+        &FULL.replacen(
+            "\"speed_m_per_s\": 25.0",
+            "\"speed_m_per_s\": 25.0,\n \"track_spacing_m\": -1",
+            1,
+        ),
+        "reference_road.track_spacing_m = -1",
+    );
+}

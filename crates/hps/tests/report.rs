@@ -341,3 +341,104 @@ fn report_designs_flag_sets_the_studys_designs() {
     assert!(out.join("frf/frf_d25mm.csv").is_file());
     assert!(!out.join("frf/frf_d10mm.csv").exists());
 }
+
+/// The full-vehicle report (MODEL.md §6) of the paper's truck, per-side
+/// lines against diagonal ones, end to end. Independent references: on
+/// identical tracks its left tandem's spectral DLSC at 90 km/h is the half
+/// vehicle's (the committed paper report's Table 3, d = 20 mm, 1e-6), and
+/// over the full-width bump each wheel peaks as the half vehicle's axle
+/// (Table 2, d = 20 mm, 1e-4: two adaptive runs); on a kerb under ML the
+/// per-side line keeps the left tandem's two loads equal (connected units
+/// have one pressure, limit case, 1e-9); the nonlinear two-track run agrees
+/// with the spectral DLSC within 2 %. Then the committed report under
+/// `reports/saglam2016-full` still agrees with what the code computes.
+#[test]
+fn the_full_vehicle_report_checks_out_and_matches_the_committed_one() {
+    let a = tmp("full");
+    let o = Command::new(env!("CARGO_BIN_EXE_hps"))
+        .current_dir(root())
+        .args([
+            "report",
+            "fixtures/saglam2016-full.json",
+            "--compare",
+            "fixtures/saglam2016-full-diagonal.json",
+            "--out",
+            a.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let study: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("study.json")).unwrap()).unwrap();
+    let per_side = &study["variants"][0];
+    assert_eq!(per_side["label"], "ML-RL + MR-RR");
+    let num = |v: &serde_json::Value| v.as_f64().unwrap();
+    let cell = |file: &str, design: &str, key: &str, col: &str| -> f64 {
+        let rows = read_csv(&root().join("reports/saglam2016/tables").join(file));
+        let c = rows[0].iter().position(|h| h == col).unwrap();
+        rows.iter()
+            .find(|r| r[0] == design && r[1] == key)
+            .map(|r| r[c].parse().unwrap())
+            .unwrap()
+    };
+    // Single track at 90 km/h (index 3), group tandem-left (index 1).
+    let dlsc = num(&per_side["single_track"][3]["groups"][1]["dlsc_percent"]);
+    let half = cell("table3.csv", "d = 20 mm", "90", "spectral_dlsc_percent");
+    assert!((dlsc - half).abs() <= 1e-6 * half, "{dlsc} vs {half}");
+    let peaks = &per_side["bump_full_width"]["axles"];
+    for (i, axle) in ["F", "M", "R"].iter().enumerate() {
+        let want = cell("table2.csv", "d = 20 mm", axle, "peak_kn");
+        for side in 0..2 {
+            let got = num(&peaks[2 * i + side]["peak_kn"]);
+            assert!(
+                (got - want).abs() <= 1e-4 * want,
+                "{axle} {side}: {got} vs {want}"
+            );
+        }
+    }
+    let kerb = &per_side["kerb"]["tyre_force_kn"];
+    let (ml, rl) = (num(&kerb[2]), num(&kerb[4]));
+    assert!((ml - rl).abs() <= 1e-9 * ml, "{ml} vs {rl}");
+    let td = &study["time_domain_check"]["groups"];
+    for g in 0..2 {
+        let (t, s) = (
+            num(&td[g]["dlsc_percent"]),
+            num(&per_side["two_track"][3]["groups"][g]["dlsc_percent"]),
+        );
+        assert!(
+            (t - s).abs() <= 0.02 * s,
+            "group {g}: time {t} vs spectral {s}"
+        );
+    }
+
+    let committed = root().join("reports/saglam2016-full");
+    let rel = |p: &Path| -> Vec<PathBuf> {
+        let mut v: Vec<PathBuf> = walk(p)
+            .into_iter()
+            .map(|f| f.strip_prefix(p).unwrap().to_path_buf())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(rel(&committed), rel(&a), "the committed report's files");
+    for f in rel(&committed) {
+        let (c, g) = (committed.join(&f), a.join(&f));
+        let name = f.to_string_lossy().to_string();
+        match f.extension().and_then(|e| e.to_str()) {
+            // The bump runs are adaptive (1e-5); the rest is linear and spectral.
+            Some("csv") => {
+                assert_tables_agree(&c, &g, if name.contains("bump") { 1e-5 } else { 1e-7 })
+            }
+            Some("json") => assert_text_agrees(&c, &g, |u, v| {
+                (u - v).abs() <= 1e-4 * u.abs().max(v.abs()) + 1e-9
+            }),
+            Some("svg") => assert_text_agrees(&c, &g, |u, v| {
+                (u - v).abs() <= 1.0 + 1e-3 * u.abs().max(v.abs())
+            }),
+            Some("html") => assert_text_agrees(&c, &g, |u, v| {
+                (u - v).abs() <= 1e-3 * u.abs().max(v.abs()) + 1e-9
+            }),
+            other => panic!("{name}: unexpected kind of file {other:?}"),
+        }
+    }
+}

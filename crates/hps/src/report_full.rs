@@ -1,0 +1,713 @@
+//! `hps report` for a full-layout vehicle (MODEL.md §6): the truck with
+//! both sides, its interconnection compared with an alternative one (the
+//! `--compare` file) and with the unconnected truck, on roll and warp, on
+//! a kerb under one wheel, over a full-width and a one-sided bump, and on
+//! a two-track random road against a single track.
+//!
+//! Every number in the texts is read from the computed results; the answer
+//! section compares them and says which interconnection does what.
+
+use anyhow::{bail, Context, Result};
+use hps_linear::{linearise, modes, Mode, OutputSet};
+use hps_model::{solve_statics, Model, StaticCase, Vehicle};
+use hps_report::{Block, BodeCurve, BodeFigure, Cell, KeyFact, Page, Section, Table};
+use hps_road::{Coherence, Speed};
+use hps_study::{
+    bump_peaks, spectral_load_sharing, time_domain_load_sharing, track_response, BumpSettings,
+    Design, Dynamics, RandomRoadProtocol, RoadSpectrum, SpectralLoadSharing, Table2Row,
+    ValveChoice,
+};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::args::ValveArg;
+use crate::io;
+use crate::report_cmd::{equilibrium_table, parameter_table, Files};
+
+/// Speeds of the random-road comparison, km/h.
+const SPEEDS_KMH: [f64; 4] = [60.0, 70.0, 80.0, 90.0];
+/// Height of the kerb under one wheel, m.
+const KERB_M: f64 = 0.05;
+/// Seed of the time-domain check.
+const SEED: u64 = 2016;
+
+/// One interconnection studied.
+struct Variant {
+    label: String,
+    vehicle: Vehicle,
+}
+
+/// Everything computed for one variant.
+#[derive(Serialize)]
+struct VariantResult {
+    label: String,
+    vehicle_name: String,
+    valve_linearisation: String,
+    #[serde(skip)]
+    modes: Vec<Mode>,
+    modes_table: Vec<ModeRow>,
+    bump_full_width: Table2Row,
+    bump_left_only: Table2Row,
+    kerb: KerbResult,
+    /// Spectral load sharing at each speed on the two-track road.
+    two_track: Vec<SpectralLoadSharing>,
+    /// The same on identical tracks (the paper's single track).
+    single_track: Vec<SpectralLoadSharing>,
+}
+
+#[derive(Serialize)]
+struct ModeRow {
+    mode: String,
+    natural_frequency_hz: f64,
+    damping_ratio: f64,
+}
+
+#[derive(Serialize)]
+struct KerbResult {
+    station: String,
+    height_m: f64,
+    tyre_force_kn: Vec<f64>,
+    /// LSC of each group's wheels, by group.
+    group_lsc: Vec<Vec<f64>>,
+}
+
+#[derive(Serialize)]
+struct FullStudyJson<'a> {
+    tool: String,
+    vehicle_file: String,
+    compare_file: Option<String>,
+    vehicle: &'a Vehicle,
+    coherence: String,
+    variants: &'a [VariantResult],
+    time_domain_check: &'a hps_study::TimeDomainLoadSharing,
+    omitted: Vec<String>,
+}
+
+/// A short label of a vehicle's interconnection: its conductors' unit
+/// pairs ("ML-RL + MR-RR"), or "unconnected".
+fn interconnection(v: &Vehicle) -> String {
+    if v.conductors.is_empty() {
+        return "unconnected".into();
+    }
+    v.conductors
+        .iter()
+        .map(|c| format!("{}-{}", c.from, c.to))
+        .collect::<Vec<_>>()
+        .join(" + ")
+}
+
+/// The station index of a wheel name in the model.
+fn station(m: &Model, name: &str) -> Result<usize> {
+    m.axles
+        .iter()
+        .position(|a| a.name == name)
+        .with_context(|| format!("no wheel station {name}"))
+}
+
+fn analyse(v: &Variant) -> Result<VariantResult> {
+    let m = Model::new(&v.vehicle)?;
+    let spec = ValveArg::Stochastic.resolve(&m)?;
+    let lin = linearise(&m, &spec.valve, OutputSet::tyre_forces_only())?;
+    let ms = modes(&m, &lin)?;
+    let design = Design::Unconnected; // a label only: the variant's own file
+    let bump = |track| {
+        let s = BumpSettings {
+            track,
+            ..BumpSettings::default()
+        };
+        bump_peaks(&m, &design, &s).map(|mut r| {
+            r.design = v.label.clone();
+            r
+        })
+    };
+    let bump_full_width = bump(None)?;
+    let bump_left_only = bump(Some(0))?;
+    let kerb_station = station(&m, "ML").or_else(|_| Ok::<_, anyhow::Error>(1))?;
+    let sol = solve_statics(&m, &StaticCase::kerb(&m, kerb_station, KERB_M))?;
+    let group_lsc = m
+        .vehicle
+        .groups
+        .iter()
+        .map(|g| sol.lsc(&m.group_stations(&g.axles)))
+        .collect();
+    let reference = RoadSpectrum::reference(&m.vehicle)?;
+    let spectral = |coherence: &Coherence| -> Result<Vec<SpectralLoadSharing>> {
+        SPEEDS_KMH
+            .par_iter()
+            .map(|&kmh| {
+                let road = reference
+                    .at_speed(Speed::from_kmh(kmh)?)
+                    .with_coherence(coherence.clone());
+                Ok(spectral_load_sharing(
+                    &m,
+                    &road,
+                    &ValveChoice::default(),
+                    &Default::default(),
+                )?)
+            })
+            .collect()
+    };
+    let two_track = spectral(&reference.coherence)?;
+    let single_track = spectral(&Coherence::One)?;
+    for s in two_track.iter().chain(&single_track) {
+        if !s.quadrature_converged {
+            bail!(
+                "{}: the spectral quadrature at {:.0} km/h did not converge",
+                v.label,
+                s.road.speed_kmh
+            );
+        }
+        if let Some(st) = &s.stochastic {
+            if !st.converged {
+                bail!(
+                    "{}: the stochastic valve linearisation at {:.0} km/h did not converge",
+                    v.label,
+                    s.road.speed_kmh
+                );
+            }
+        }
+    }
+    Ok(VariantResult {
+        label: v.label.clone(),
+        vehicle_name: v.vehicle.name.clone(),
+        valve_linearisation: spec.description,
+        modes_table: ms
+            .iter()
+            .map(|md| ModeRow {
+                mode: md.kind.label(),
+                natural_frequency_hz: md.natural_hz,
+                damping_ratio: md.damping_ratio,
+            })
+            .collect(),
+        modes: ms,
+        bump_full_width,
+        bump_left_only,
+        kerb: KerbResult {
+            station: m.axles[kerb_station].name.clone(),
+            height_m: KERB_M,
+            tyre_force_kn: sol.tyre_force.iter().map(|f| f * 1e-3).collect(),
+            group_lsc,
+        },
+        two_track,
+        single_track,
+    })
+}
+
+/// The first mode with this label.
+fn mode<'a>(r: &'a VariantResult, label: &str) -> Option<&'a Mode> {
+    r.modes.iter().find(|m| m.kind.label() == label)
+}
+
+/// Group index by name.
+fn group(v: &Vehicle, name: &str) -> Option<usize> {
+    v.groups.iter().position(|g| g.name == name)
+}
+
+/// `max |LSC − 1|` of a list.
+fn worst_lsc(l: &[f64]) -> f64 {
+    l.iter().map(|x| (x - 1.0).abs()).fold(0.0, f64::max)
+}
+
+/// The largest peak minus the smallest over the left tandem wheels of a
+/// bump row, kN.
+fn left_tandem_spread(r: &Table2Row, left: &[usize]) -> f64 {
+    let p: Vec<f64> = left.iter().map(|&i| r.axles[i].peak_kn).collect();
+    p.iter().copied().fold(f64::MIN, f64::max) - p.iter().copied().fold(f64::MAX, f64::min)
+}
+
+/// Builds the report of a full-layout `vehicle` (and of the `compare`
+/// vehicle beside it, same layout and wheel stations).
+pub fn build(
+    vehicle: &Vehicle,
+    source: &str,
+    compare: Option<(&Vehicle, &str)>,
+) -> Result<(Files, String)> {
+    if let Some((c, path)) = compare {
+        if c.layout != hps_model::vehicle::Layout::Full {
+            bail!(
+                "--compare {path}: vehicle {:?} is not \"layout\": \"full\"",
+                c.name
+            );
+        }
+        let names = |v: &Vehicle| v.units.iter().map(|u| u.name.clone()).collect::<Vec<_>>();
+        if names(c) != names(vehicle) || c.groups != vehicle.groups {
+            bail!(
+                "--compare {path}: vehicle {:?} must have the same units and groups as {:?} (only the interconnection may differ)",
+                c.name,
+                vehicle.name
+            );
+        }
+    }
+    let mut variants = vec![Variant {
+        label: interconnection(vehicle),
+        vehicle: vehicle.clone(),
+    }];
+    if let Some((c, _)) = compare {
+        variants.push(Variant {
+            label: interconnection(c),
+            vehicle: c.clone(),
+        });
+    }
+    if !vehicle.conductors.is_empty() {
+        variants.push(Variant {
+            label: "unconnected".into(),
+            vehicle: vehicle.unconnected(),
+        });
+    }
+    let model0 = Model::new(vehicle)?;
+    let reference = RoadSpectrum::reference(vehicle)?;
+    let coherence = reference.coherence.describe();
+
+    // The variants in parallel, and the time-domain check beside them.
+    let (results, td) = rayon::join(
+        || variants.par_iter().map(analyse).collect::<Result<Vec<_>>>(),
+        || {
+            let road = reference.at_speed(Speed::from_kmh(90.0).expect("90 km/h"));
+            time_domain_load_sharing(
+                &model0,
+                &RandomRoadProtocol::new(&road, SEED),
+                &Dynamics::Nonlinear(hps_sim::SimSettings::default()),
+            )
+        },
+    );
+    let results = results?;
+    let td = td?;
+    if !td.finished {
+        bail!(
+            "the time-domain check at 90 km/h stopped at {:?} s: {}",
+            td.stopped_at_s,
+            td.status
+        );
+    }
+
+    let mut files = Files::default();
+    let mut sections = Vec::new();
+    let tandem = group(vehicle, "tandem").unwrap_or(0);
+    let tandem_left = group(vehicle, "tandem-left").unwrap_or(tandem);
+    let left_tandem: Vec<usize> = model0.group_stations(&vehicle.groups[tandem_left].axles);
+    let last = SPEEDS_KMH.len() - 1;
+
+    // The answer.
+    let base = &results[0];
+    let mut facts = Vec::new();
+    let mut text = Vec::new();
+    if let Some(alt) = results.get(1).filter(|_| compare.is_some()) {
+        let dl = |r: &VariantResult| r.two_track[last].groups[tandem].dlsc_percent;
+        let roll = |r: &VariantResult| mode(r, "roll").map_or(f64::NAN, |m| m.natural_hz);
+        let (better, worse) = if dl(base) <= dl(alt) {
+            (base, alt)
+        } else {
+            (alt, base)
+        };
+        let unconnected = results.last().filter(|r| r.label == "unconnected");
+        text.push(format!(
+            "On the two-track road at {:.0} km/h the {} interconnection shares the tandem's dynamic load better of the two: DLSC \
+             of the four tandem wheels {:.2} % against {:.2} % for {}.{}",
+            SPEEDS_KMH[last],
+            better.label,
+            dl(better),
+            dl(worse),
+            worse.label,
+            unconnected
+                .map(|u| if dl(u) < dl(better) {
+                    format!(
+                        " Both raise it above the unconnected truck's {:.2} %: as in the paper, the lines trade dynamic load \
+                         sharing for static sharing (below).",
+                        dl(u)
+                    )
+                } else {
+                    format!(" The unconnected truck's is {:.2} %.", dl(u))
+                })
+                .unwrap_or_default()
+        ));
+        let (stiff, soft) = if roll(base) >= roll(alt) {
+            (base, alt)
+        } else {
+            (alt, base)
+        };
+        text.push(format!(
+            "In roll the {} lines stay shut and the body rolls at {:.2} Hz; the {} lines pass oil between the sides in roll, \
+             which lowers the roll mode to {:.2} Hz (roll stiffness falls as the frequency squared, to {:.0} %).",
+            stiff.label,
+            roll(stiff),
+            soft.label,
+            roll(soft),
+            100.0 * (roll(soft) / roll(stiff)).powi(2)
+        ));
+        for r in [base, alt] {
+            facts.push(KeyFact {
+                label: format!("Tandem DLSC, {}", r.label),
+                value: format!("{:.2} %", dl(r)),
+                detail: format!(
+                    "two tracks at {:.0} km/h; one track: {:.2} %",
+                    SPEEDS_KMH[last], r.single_track[last].groups[tandem].dlsc_percent
+                ),
+            });
+            facts.push(KeyFact {
+                label: format!("Roll mode, {}", r.label),
+                value: format!("{:.2} Hz", roll(r)),
+                detail: format!(
+                    "warp {:.2} Hz",
+                    mode(r, "warp").map_or(f64::NAN, |m| m.natural_hz)
+                ),
+            });
+        }
+    } else {
+        text.push(format!(
+            "The {} interconnection on a two-track road: tandem DLSC {:.2} % at {:.0} km/h (one track: {:.2} %). Give --compare \
+             with an alternative interconnection to compare them.",
+            base.label,
+            base.two_track[last].groups[tandem].dlsc_percent,
+            SPEEDS_KMH[last],
+            base.single_track[last].groups[tandem].dlsc_percent
+        ));
+    }
+    let kerb_line = results
+        .iter()
+        .map(|r| format!("{} {:.3}", r.label, worst_lsc(&r.kerb.group_lsc[tandem])))
+        .collect::<Vec<_>>()
+        .join(", ");
+    text.push(format!(
+        "Static sharing on a {:.0} mm kerb under wheel {}: largest |LSC - 1| of the tandem's four wheels {kerb_line}.",
+        KERB_M * 1e3,
+        base.kerb.station
+    ));
+    let bump_line = results
+        .iter()
+        .map(|r| {
+            format!(
+                "{} {:.1} kN",
+                r.label,
+                left_tandem_spread(&r.bump_left_only, &left_tandem)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    text.push(format!(
+        "Over a 5 km/h bump under the left wheels only, the spread of the left tandem wheels' peak tyre forces: {bump_line}."
+    ));
+    let mut answer = vec![Block::Paragraph(text.join(" "))];
+    if !facts.is_empty() {
+        answer.push(Block::KeyFacts(facts));
+    }
+    answer.push(Block::Note(
+        "Simplified (MODEL.md 6): the units act vertically and the roll axis is not modelled; products of inertia are \
+         neglected; a payload has no lateral position in the statics; double-acting units (rod-side chambers), which \
+         roll-resistant interconnections need, are outside the model. The conductor sizing (optimiser) does not run on a \
+         full-layout vehicle yet: the designs here are the files' own."
+            .into(),
+    ));
+    sections.push(Section {
+        id: "answer".into(),
+        title: "The answer".into(),
+        blocks: answer,
+    });
+
+    // (a) Model.
+    let eq = equilibrium_table(&model0)?;
+    let eq_csv = files.csv("tables/equilibrium.csv", &eq);
+    sections.push(Section {
+        id: "model".into(),
+        title: "(a) Model and assumptions".into(),
+        blocks: vec![
+            Block::Paragraph(format!(
+                "{}. Both sides of the truck: body heave, pitch and roll; per axle heave and roll (solid) or one unsprung mass \
+                 per wheel (independent); one hydro-pneumatic unit per wheel station; conductors between any two units. The \
+                 half vehicle of the paper is the special case of identical tracks (checked to 1e-9 in the tests). Physics: \
+                 shared/MODEL.md section 6.",
+                vehicle.name
+            )),
+            Block::Paragraph(format!(
+                "Road: ISO 8608 class {}, band {}-{} cycles/m, two tracks with coherence {coherence}. Valves: stochastic \
+                 linearisation at each road and speed (modes and FRFs at the reference road, {:.0} km/h).",
+                reference.class.letter(),
+                reference.band.n_min(),
+                reference.band.n_max(),
+                reference.speed.mps() * 3.6
+            )),
+            Block::Table {
+                table: eq,
+                caption: "Design point per wheel station".into(),
+                csv: eq_csv,
+                sig_digits: 5,
+            },
+        ],
+    });
+
+    // (b) Modes.
+    let mut mt = Table::new([
+        "interconnection",
+        "mode",
+        "natural_frequency_hz",
+        "damping_ratio",
+    ])?;
+    for r in &results {
+        for m in &r.modes_table {
+            mt.push_row(vec![
+                Cell::Text(r.label.clone()),
+                Cell::Text(m.mode.clone()),
+                Cell::Num(m.natural_frequency_hz),
+                Cell::Num(m.damping_ratio),
+            ])?;
+        }
+    }
+    let mt_csv = files.csv("tables/modes.csv", &mt);
+    sections.push(Section {
+        id: "modes".into(),
+        title: "(b) Modes: roll, warp and tramp".into(),
+        blocks: vec![Block::Table {
+            table: mt,
+            caption: "Modes of each interconnection (labels by energy: roll is body roll, tramp an axle's roll, warp the \
+                      axles rolling against each other)"
+                .into(),
+            csv: mt_csv,
+            sig_digits: 4,
+        }],
+    });
+
+    // (c) FRFs per track input.
+    let grid = hps_frf::FrequencyGrid::log_hz(0.2, 30.0, 300)?;
+    let speed = reference.speed;
+    let mut fig = BodeFigure::new(
+        format!(
+            "Tyre force of wheel ML per metre of each road track at {:.0} km/h (wheelbase delays included)",
+            speed.mps() * 3.6
+        ),
+        "|H| [kN/m]",
+    );
+    let mut ft = Table::new([
+        "interconnection",
+        "track",
+        "frequency_hz",
+        "magnitude_kn_per_m",
+        "phase_deg",
+    ])?;
+    for (v, r) in variants.iter().zip(&results) {
+        let m = Model::new(&v.vehicle)?;
+        let spec = ValveArg::Stochastic.resolve(&m)?;
+        let h = track_response(&m, &spec.valve, speed, &grid)?;
+        let i = station(&m, "ML")?;
+        for (track, hs) in [("left", &h.left[i]), ("right", &h.right[i])] {
+            let mag: Vec<f64> = hs.iter().map(|z| z.norm() * 1e-3).collect();
+            let phase = hps_frf::unwrap_phase_deg(hs);
+            for k in 0..grid.len() {
+                ft.push_row(vec![
+                    Cell::Text(r.label.clone()),
+                    Cell::Text(track.into()),
+                    Cell::Num(h.freq_hz[k]),
+                    Cell::Num(mag[k]),
+                    Cell::Num(phase[k]),
+                ])?;
+            }
+            fig.curves.push(BodeCurve {
+                label: format!("{}, {track} track", r.label),
+                frequency: h.freq_hz.clone(),
+                magnitude: mag,
+                phase,
+            });
+        }
+    }
+    let svg = files.add("figures/track_frf_ML.svg", hps_report::bode_svg(&fig)?);
+    let ft_csv = files.csv("tables/track_frf_ML.csv", &ft);
+    sections.push(Section {
+        id: "frf".into(),
+        title: "(c) Tyre force per track input".into(),
+        blocks: vec![
+            Block::Figure {
+                src: svg,
+                caption: "The left track drives wheel ML through its own tyre; the right track through the solid axle's \
+                          roll, the body's roll and any line joining the two sides. At low wavenumbers the tracks are \
+                          coherent and the two inputs act together; the spectral analysis combines them with the coherence."
+                    .into(),
+            },
+            Block::Paragraph(format!(
+                "Data: {} (every interconnection, both tracks).",
+                ft_csv.unwrap_or_default()
+            )),
+        ],
+    });
+
+    // (d) Bumps.
+    let mut bt = Table::new({
+        let mut h = vec!["interconnection".to_string(), "bump".to_string()];
+        h.extend(model0.axles.iter().map(|a| format!("{}_peak_kn", a.name)));
+        h
+    })?;
+    for r in &results {
+        for (what, row) in [
+            ("full width", &r.bump_full_width),
+            ("left wheels only", &r.bump_left_only),
+        ] {
+            let mut cells = vec![Cell::Text(r.label.clone()), Cell::Text(what.into())];
+            cells.extend(row.axles.iter().map(|a| Cell::Num(a.peak_kn)));
+            bt.push_row(cells)?;
+        }
+    }
+    let bt_csv = files.csv("tables/bump_peaks.csv", &bt);
+    sections.push(Section {
+        id: "bump".into(),
+        title: "(d) Speed bump: full width and one-sided".into(),
+        blocks: vec![Block::Table {
+            table: bt,
+            caption: "Peak tyre force per wheel over the paper's 100 mm x 1 m bump at 5 km/h (nonlinear model), under every \
+                      wheel and under the left wheels only"
+                .into(),
+            csv: bt_csv,
+            sig_digits: 4,
+        }],
+    });
+
+    // (e) Kerb under one wheel.
+    let mut kt = Table::new({
+        let mut h = vec!["interconnection".to_string()];
+        h.extend(
+            model0
+                .axles
+                .iter()
+                .map(|a| format!("{}_tyre_force_kn", a.name)),
+        );
+        h.extend(
+            vehicle
+                .groups
+                .iter()
+                .map(|g| format!("{}_max_abs_lsc_minus_1", g.name)),
+        );
+        h
+    })?;
+    for r in &results {
+        let mut cells = vec![Cell::Text(r.label.clone())];
+        cells.extend(r.kerb.tyre_force_kn.iter().map(|f| Cell::Num(*f)));
+        cells.extend(r.kerb.group_lsc.iter().map(|l| Cell::Num(worst_lsc(l))));
+        kt.push_row(cells)?;
+    }
+    let kt_csv = files.csv("tables/kerb.csv", &kt);
+    sections.push(Section {
+        id: "kerb".into(),
+        title: "(e) Static sharing on a kerb under one wheel".into(),
+        blocks: vec![Block::Table {
+            table: kt,
+            caption: format!(
+                "Static tyre forces with a {:.0} mm kerb under wheel {} (nonlinear statics, gas charges of the design point): \
+                 units joined by a line keep equal pressures",
+                KERB_M * 1e3,
+                base.kerb.station
+            ),
+            csv: kt_csv,
+            sig_digits: 5,
+        }],
+    });
+
+    // (f) Random road.
+    let mut rt = Table::new({
+        let mut h = vec!["interconnection".to_string(), "speed_kmh".to_string()];
+        for g in &vehicle.groups {
+            h.push(format!("{}_dlsc_two_tracks_percent", g.name));
+            h.push(format!("{}_dlsc_one_track_percent", g.name));
+        }
+        h.extend(
+            vehicle
+                .axles
+                .iter()
+                .map(|a| format!("llt_sigma_{}_percent", a.name)),
+        );
+        h
+    })?;
+    for r in &results {
+        for (k, kmh) in SPEEDS_KMH.iter().enumerate() {
+            let mut cells = vec![Cell::Text(r.label.clone()), Cell::Num(*kmh)];
+            for g in 0..vehicle.groups.len() {
+                cells.push(Cell::Num(r.two_track[k].groups[g].dlsc_percent));
+                cells.push(Cell::Num(r.single_track[k].groups[g].dlsc_percent));
+            }
+            cells.extend(
+                r.two_track[k]
+                    .lateral_transfer
+                    .iter()
+                    .map(|t| Cell::Num(t.sigma_percent)),
+            );
+            rt.push_row(cells)?;
+        }
+    }
+    let rt_csv = files.csv("tables/random_road.csv", &rt);
+    let sp90 = &base.two_track[last];
+    let check = vehicle
+        .groups
+        .iter()
+        .enumerate()
+        .map(|(g, grp)| {
+            format!(
+                "{} {:.2} % (spectral {:.2} %)",
+                grp.name, td.groups[g].dlsc_percent, sp90.groups[g].dlsc_percent
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    sections.push(Section {
+        id: "road".into(),
+        title: "(f) Random road: two tracks against one".into(),
+        blocks: vec![
+            Block::Table {
+                table: rt,
+                caption: format!(
+                    "Spectral DLSC of each group on the two-track road (coherence {coherence}) and on identical tracks, and \
+                     the lateral load transfer's standard deviation per axle, (F_L - F_R) / (F_L0 + F_R0), on two tracks"
+                ),
+                csv: rt_csv,
+                sig_digits: 4,
+            },
+            Block::Paragraph(format!(
+                "Check in the time domain ({}, nonlinear model, two synthesised tracks, seed {SEED}, {:.0} m at 90 km/h): DLSC \
+                 {check}.",
+                base.label, td.length_m
+            )),
+        ],
+    });
+
+    let params = parameter_table(vehicle)?;
+    let params_csv = files.csv("tables/parameters.csv", &params);
+    sections.push(Section {
+        id: "parameters".into(),
+        title: "Parameters and their sources".into(),
+        blocks: vec![Block::Details {
+            summary: format!(
+                "{} vehicle-file fields with their values and sources (click to open)",
+                params.rows().len()
+            ),
+            blocks: vec![Block::Table {
+                table: params,
+                caption: "Parameters with their sources".into(),
+                csv: params_csv,
+                sig_digits: 6,
+            }],
+        }],
+    });
+
+    let page = Page {
+        title: format!("hps study: {}", vehicle.name),
+        subtitle: format!(
+            "hps {} from {}{}",
+            env!("CARGO_PKG_VERSION"),
+            source,
+            compare
+                .map(|(_, p)| format!(" compared with {p}"))
+                .unwrap_or_default()
+        ),
+        sections,
+    };
+    let html = hps_report::render_html(&page);
+    files.add("index.html", html.clone());
+    let study = FullStudyJson {
+        tool: format!("hps {}", env!("CARGO_PKG_VERSION")),
+        vehicle_file: source.to_string(),
+        compare_file: compare.map(|(_, p)| p.to_string()),
+        vehicle,
+        coherence,
+        variants: &results,
+        time_domain_check: &td,
+        omitted: vec![
+            "conductor sizing (the optimiser does not run on a full-layout vehicle yet)".into(),
+        ],
+    };
+    files.add("study.json", io::json_text(&study)?);
+    Ok((files, html))
+}
