@@ -133,7 +133,30 @@ struct StaticsJson {
     tandem_lsc: Vec<f64>,
 }
 
-pub(crate) fn parameter_table(v: &Vehicle) -> Result<Table> {
+/// The last section of a report: every vehicle-file field with its value
+/// and source, collapsed, and its CSV (`tables/parameters.csv`).
+pub(crate) fn parameters_section(files: &mut Files, v: &Vehicle) -> Result<Section> {
+    let params = parameter_table(v)?;
+    let csv = files.csv("tables/parameters.csv", &params);
+    Ok(Section {
+        id: "parameters".into(),
+        title: "Parameters and their sources".into(),
+        blocks: vec![Block::Details {
+            summary: format!(
+                "{} vehicle-file fields with their values and sources (click to open)",
+                params.rows().len()
+            ),
+            blocks: vec![Block::Table {
+                table: params,
+                caption: "Parameters with their sources".into(),
+                csv,
+                sig_digits: 6,
+            }],
+        }],
+    })
+}
+
+fn parameter_table(v: &Vehicle) -> Result<Table> {
     let mut t = Table::new(["field", "value", "source"])?;
     let json = serde_json::to_value(v)?;
     let mut leaves = Vec::new();
@@ -450,8 +473,6 @@ pub fn build(
     bar.stage("(a)-(b) model, equilibrium and modes");
 
     // (a) Model and assumptions.
-    let params = parameter_table(&base)?;
-    let params_csv = files.csv("tables/parameters.csv", &params);
     sections.push(Section {
         id: "model".into(),
         title: "(a) Model and assumptions".into(),
@@ -1092,22 +1113,7 @@ pub fn build(
         sized_groups: crate::optimise_cmd::several_groups(&base),
     });
     sections.insert(0, summary);
-    sections.push(Section {
-        id: "parameters".into(),
-        title: "Parameters and their sources".into(),
-        blocks: vec![Block::Details {
-            summary: format!(
-                "{} vehicle-file fields with their values and sources (click to open)",
-                params.rows().len()
-            ),
-            blocks: vec![Block::Table {
-                table: params,
-                caption: "Parameters with their sources".into(),
-                csv: params_csv,
-                sig_digits: 6,
-            }],
-        }],
-    });
+    sections.push(parameters_section(&mut files, &base)?);
 
     let page = Page {
         title: format!("hps study: {}", base.name),
@@ -1189,14 +1195,7 @@ pub fn run(a: Args) -> Result<()> {
             &a.vehicle.display().to_string(),
             compare.as_ref().map(|(v, p)| (v, p.as_str())),
         )?;
-        let n = write(&a.out, files)?;
-        outln!(
-            "wrote {n} files to {} in {:.1} s; open {}",
-            a.out.display(),
-            t0.elapsed().as_secs_f64(),
-            a.out.join("index.html").display()
-        );
-        return Ok(());
+        return wrote(&a.out, files, t0);
     }
     if a.compare.is_some() {
         bail!("hps report: --compare applies to a full-layout vehicle (\"layout\": \"full\", MODEL.md 6)");
@@ -1214,12 +1213,17 @@ pub fn run(a: Args) -> Result<()> {
     );
     bar.finish();
     let (files, _) = built?;
-    let n = write(&a.out, files)?;
+    wrote(&a.out, files, t0)
+}
+
+/// Writes the report and says where.
+fn wrote(out: &Path, files: Files, t0: std::time::Instant) -> Result<()> {
+    let n = write(out, files)?;
     outln!(
         "wrote {n} files to {} in {:.1} s; open {}",
-        a.out.display(),
+        out.display(),
         t0.elapsed().as_secs_f64(),
-        a.out.join("index.html").display()
+        out.join("index.html").display()
     );
     Ok(())
 }

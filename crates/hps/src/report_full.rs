@@ -22,7 +22,7 @@ use serde::Serialize;
 
 use crate::args::ValveArg;
 use crate::io;
-use crate::report_cmd::{equilibrium_table, parameter_table, Files};
+use crate::report_cmd::{equilibrium_table, parameters_section, Files};
 
 /// Speeds of the random-road comparison, km/h.
 const SPEEDS_KMH: [f64; 4] = [60.0, 70.0, 80.0, 90.0];
@@ -663,24 +663,7 @@ pub fn build(
         ],
     });
 
-    let params = parameter_table(vehicle)?;
-    let params_csv = files.csv("tables/parameters.csv", &params);
-    sections.push(Section {
-        id: "parameters".into(),
-        title: "Parameters and their sources".into(),
-        blocks: vec![Block::Details {
-            summary: format!(
-                "{} vehicle-file fields with their values and sources (click to open)",
-                params.rows().len()
-            ),
-            blocks: vec![Block::Table {
-                table: params,
-                caption: "Parameters with their sources".into(),
-                csv: params_csv,
-                sig_digits: 6,
-            }],
-        }],
-    });
+    sections.push(parameters_section(&mut files, vehicle)?);
 
     let page = Page {
         title: format!("hps study: {}", vehicle.name),

@@ -196,7 +196,30 @@ fn report_is_complete_repeatable_and_matches_the_committed_one() {
     // run (1e-4), and so does the calibration (section e2: its steps stop
     // below 1e-9 scaled units, its cost stalls at 1e-10). Figures and the page: numbers as drawn or printed (to 4
     // significant digits, 1e-3; SVG coordinates within a pixel).
-    let committed = root().join("reports/saglam2016");
+    let optimiser = ["pareto", "schedule", "calibration"];
+    assert_report_agrees(&root().join("reports/saglam2016"), &a, |name| {
+        if STRICT.contains(&name) || name.starts_with("frf/") {
+            1e-9
+        } else if optimiser.iter().any(|o| name.contains(o)) {
+            1e-4
+        } else {
+            1e-5
+        }
+    });
+}
+
+/// The paper report's tables computed without an adaptive run (1e-9).
+const STRICT: [&str; 4] = [
+    "tables/modes.csv",
+    "tables/equilibrium.csv",
+    "tables/kerb_statics.csv",
+    "tables/table3_inertance_spectral.csv",
+];
+
+/// The committed report `committed` has the files of the fresh one and
+/// agrees with it: CSVs to `csv_tol(name)` relative, JSON to 1e-4, SVGs
+/// within a pixel, the page to its printed digits.
+fn assert_report_agrees(committed: &Path, fresh: &Path, csv_tol: impl Fn(&str) -> f64) {
     let rel = |p: &Path| -> Vec<PathBuf> {
         let mut v: Vec<PathBuf> = walk(p)
             .into_iter()
@@ -205,28 +228,12 @@ fn report_is_complete_repeatable_and_matches_the_committed_one() {
         v.sort();
         v
     };
-    assert_eq!(rel(&committed), rel(&a), "the committed report's files");
-    let strict = [
-        "tables/modes.csv",
-        "tables/equilibrium.csv",
-        "tables/kerb_statics.csv",
-        "tables/table3_inertance_spectral.csv",
-    ];
-    let optimiser = ["pareto", "schedule", "calibration"];
-    for f in rel(&committed) {
-        let (c, g) = (committed.join(&f), a.join(&f));
+    assert_eq!(rel(committed), rel(fresh), "the committed report's files");
+    for f in rel(committed) {
+        let (c, g) = (committed.join(&f), fresh.join(&f));
         let name = f.to_string_lossy().to_string();
         match f.extension().and_then(|e| e.to_str()) {
-            Some("csv") => {
-                let tol = if strict.contains(&name.as_str()) || name.starts_with("frf/") {
-                    1e-9
-                } else if optimiser.iter().any(|o| name.contains(o)) {
-                    1e-4
-                } else {
-                    1e-5
-                };
-                assert_tables_agree(&c, &g, tol);
-            }
+            Some("csv") => assert_tables_agree(&c, &g, csv_tol(&name)),
             Some("json") => assert_text_agrees(&c, &g, |u, v| {
                 (u - v).abs() <= 1e-4 * u.abs().max(v.abs()) + 1e-9
             }),
@@ -411,34 +418,12 @@ fn the_full_vehicle_report_checks_out_and_matches_the_committed_one() {
         );
     }
 
-    let committed = root().join("reports/saglam2016-full");
-    let rel = |p: &Path| -> Vec<PathBuf> {
-        let mut v: Vec<PathBuf> = walk(p)
-            .into_iter()
-            .map(|f| f.strip_prefix(p).unwrap().to_path_buf())
-            .collect();
-        v.sort();
-        v
-    };
-    assert_eq!(rel(&committed), rel(&a), "the committed report's files");
-    for f in rel(&committed) {
-        let (c, g) = (committed.join(&f), a.join(&f));
-        let name = f.to_string_lossy().to_string();
-        match f.extension().and_then(|e| e.to_str()) {
-            // The bump runs are adaptive (1e-5); the rest is linear and spectral.
-            Some("csv") => {
-                assert_tables_agree(&c, &g, if name.contains("bump") { 1e-5 } else { 1e-7 })
-            }
-            Some("json") => assert_text_agrees(&c, &g, |u, v| {
-                (u - v).abs() <= 1e-4 * u.abs().max(v.abs()) + 1e-9
-            }),
-            Some("svg") => assert_text_agrees(&c, &g, |u, v| {
-                (u - v).abs() <= 1.0 + 1e-3 * u.abs().max(v.abs())
-            }),
-            Some("html") => assert_text_agrees(&c, &g, |u, v| {
-                (u - v).abs() <= 1e-3 * u.abs().max(v.abs()) + 1e-9
-            }),
-            other => panic!("{name}: unexpected kind of file {other:?}"),
+    assert_report_agrees(&root().join("reports/saglam2016-full"), &a, |name| {
+        // The bump runs are adaptive (1e-5); the rest is linear and spectral.
+        if name.contains("bump") {
+            1e-5
+        } else {
+            1e-7
         }
-    }
+    });
 }
