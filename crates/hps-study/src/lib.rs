@@ -33,6 +33,7 @@ mod time_domain;
 pub use design::Design;
 pub use error::StudyError;
 pub use exact::ExactModel;
+pub use hps_optim::ScpStatus;
 pub use road::{default_coherence, RoadSpectrum, RoadSummary};
 pub use sizing::{
     optimise_weighted, pareto, semi_active_schedule, sized_groups, sizing_measures, BumpMeasures,

@@ -143,12 +143,9 @@ pub enum SizingError {
         lo: f64,
         hi: f64,
     },
-    /// The sizing measures axle groups of the half vehicle; a full-layout
-    /// vehicle's groups name wheels (MODEL.md §6), which it does not handle yet.
-    #[error("vehicle {vehicle:?} has \"layout\": \"full\": the conductor sizing handles the half vehicle only so far")]
-    FullLayout { vehicle: String },
-    /// The kerb of [`StaticMeasure::KerbLsc`] names no axle of the vehicle.
-    #[error("static_measure.axle = {axle:?}: expected the name of an axle of the vehicle")]
+    /// The kerb of [`StaticMeasure::KerbLsc`] names no axle (or, in the
+    /// full layout, wheel station) of the vehicle.
+    #[error("static_measure.axle = {axle:?}: expected the name of an axle of the vehicle (or of a wheel station such as ML in a full-layout file)")]
     UnknownAxle { axle: String },
     /// A normalisation reference is not finite or not above
     /// [`NORMALISATION_FLOOR`].
@@ -442,7 +439,7 @@ impl SizingSettings {
             check_ref("dynamic", dynamic_ref_percent)?;
         }
         if let StaticMeasure::KerbLsc { axle, height_m } = &self.static_measure {
-            if base.axle_index(axle).is_none() {
+            if kerb_stations(base, axle)?.is_empty() {
                 return Err(SizingError::UnknownAxle { axle: axle.clone() });
             }
             if !(height_m.is_finite() && *height_m != 0.0) {
@@ -689,27 +686,37 @@ pub struct GroupMeasures {
 /// of a conductor (a group no conductor reaches shares load the same way
 /// whatever the diameter), as indices into `vehicle.groups`, in file order.
 pub fn sized_groups(vehicle: &Vehicle) -> Vec<usize> {
-    let axle_of = |unit: &str| {
-        vehicle
-            .units
-            .iter()
-            .find(|u| u.name == unit)
-            .map(|u| u.axle.as_str())
-    };
-    let ends: Vec<&str> = vehicle
+    // The axle and (full layout) the wheel station of each conductor's ends.
+    let ends: Vec<String> = vehicle
         .conductors
         .iter()
-        .flat_map(|c| [axle_of(&c.from), axle_of(&c.to)])
-        .flatten()
+        .flat_map(|c| [&c.from, &c.to])
+        .filter_map(|unit| vehicle.units.iter().find(|u| &u.name == unit))
+        .flat_map(|u| {
+            let station = u.side.map(|s| {
+                format!(
+                    "{}{}",
+                    u.axle,
+                    if s == hps_model::vehicle::Side::Left {
+                        "L"
+                    } else {
+                        "R"
+                    }
+                )
+            });
+            std::iter::once(u.axle.clone()).chain(station)
+        })
         .collect();
     (0..vehicle.groups.len())
-        .filter(|&g| {
-            vehicle.groups[g]
-                .axles
-                .iter()
-                .any(|a| ends.contains(&a.as_str()))
-        })
+        .filter(|&g| vehicle.groups[g].axles.iter().any(|a| ends.contains(a)))
         .collect()
+}
+
+/// The wheel stations (road inputs) under a kerb named by an axle (both
+/// wheels of a full vehicle's axle) or a wheel station (`ML`).
+fn kerb_stations(base: &Vehicle, name: &str) -> Result<Vec<usize>, SizingError> {
+    let model = Model::new(base).map_err(StudyError::from)?;
+    Ok(model.group_stations(&[name.to_string()]))
 }
 
 /// The sized groups' DLSC at one road as one value (%): the group's own
@@ -824,6 +831,10 @@ struct Evaluator<'a> {
     settings: &'a SizingSettings,
     /// The groups measured ([`sized_groups`]).
     groups: Vec<SizedGroup>,
+    /// The wheel stations' names (the axles of a half vehicle).
+    stations: Vec<String>,
+    /// The stations under the kerb of [`StaticMeasure::KerbLsc`].
+    kerb: Vec<usize>,
     /// The dynamic measure's roads (one per speed; for the schedule one per
     /// class and speed).
     roads: Vec<RoadSpectrum>,
@@ -848,17 +859,19 @@ impl<'a> Evaluator<'a> {
         monitor: &'a Monitor<'a>,
     ) -> Result<Self, SizingError> {
         settings.validate(base)?;
+        let model = Model::new(base).map_err(StudyError::from)?;
         let groups = sized_groups(base)
             .into_iter()
             .map(|g| SizedGroup {
                 index: g,
-                axles: base.groups[g]
-                    .axles
-                    .iter()
-                    .map(|n| base.axle_index(n).expect("validated group"))
-                    .collect(),
+                axles: model.group_stations(&base.groups[g].axles),
             })
             .collect();
+        let kerb = match &settings.static_measure {
+            StaticMeasure::KerbLsc { axle, .. } => model.group_stations(std::slice::from_ref(axle)),
+            StaticMeasure::BumpPeakImbalance => Vec::new(),
+        };
+        let stations = model.axles.iter().map(|a| a.name.clone()).collect();
         let ref_unit = base
             .unit_index(&base.conductors[0].from)
             .expect("validated conductor");
@@ -866,6 +879,8 @@ impl<'a> Evaluator<'a> {
             base,
             settings,
             groups,
+            stations,
+            kerb,
             roads,
             base_area: base.units[ref_unit].valve.area_m2,
             base_volume: base.units[ref_unit].gas_volume_m3,
@@ -900,7 +915,7 @@ impl<'a> Evaluator<'a> {
             DynamicMeasure::Worst => self.roads.len() * self.groups.len(),
         };
         let nc = usize::from(s.max_reynolds.is_some()) * self.base.conductors.len()
-            + usize::from(s.max_tyre_force_n.is_some()) * self.base.axles.len()
+            + usize::from(s.max_tyre_force_n.is_some()) * self.stations.len()
             + usize::from(s.stroke_limits_m.is_some()) * 2 * self.base.units.len();
         (ns, nd, nc)
     }
@@ -1111,9 +1126,12 @@ impl<'a> Evaluator<'a> {
                 vec![f64::NAN]
             }
             (StaticMeasure::BumpPeakImbalance, None) => vec![f64::NAN],
-            (StaticMeasure::KerbLsc { axle, height_m }, _) => {
-                let ai = vehicle.axle_index(axle).expect("validated kerb axle");
-                match solve_statics(&model, &StaticCase::kerb(&model, ai, *height_m)) {
+            (StaticMeasure::KerbLsc { height_m, .. }, _) => {
+                let mut case = StaticCase::design(&model);
+                for &i in &self.kerb {
+                    case.road_heights_m[i] = *height_m;
+                }
+                match solve_statics(&model, &case) {
                     Ok(sol) => {
                         let (mut c, mut all) = (Vec::new(), Vec::new());
                         for g in &self.groups {
@@ -1246,7 +1264,10 @@ impl<'a> Evaluator<'a> {
         if let Some(limit) = s.max_tyre_force_n {
             for (a, f) in b.peak_tyre_force_n.iter().enumerate() {
                 out.push(ConstraintValue {
-                    name: format!("axle {} bump peak tyre force <= {limit} N", m.axles[a].name),
+                    name: format!(
+                        "axle {} bump peak tyre force <= {limit} N",
+                        self.stations[a]
+                    ),
                     value: (f - limit) / limit,
                 });
             }
@@ -1715,11 +1736,6 @@ impl<'a> Sizing<'a> {
     /// # Errors
     /// Invalid settings for `base` (see [`SizingSettings::validate`]).
     pub fn new(base: &'a Vehicle, settings: &'a SizingSettings) -> Result<Self, SizingError> {
-        if base.layout == hps_model::vehicle::Layout::Full {
-            return Err(SizingError::FullLayout {
-                vehicle: base.name.clone(),
-            });
-        }
         settings.validate(base)?;
         Ok(Sizing {
             base,

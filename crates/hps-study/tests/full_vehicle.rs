@@ -429,3 +429,25 @@ fn identical_tracks_give_the_half_vehicles_random_road_dlsc() {
         assert!((a - b).abs() <= 1e-6 * a, "{name}: {a} vs {b}");
     }
 }
+
+/// The conductor sizing (optimiser) on the full vehicle: on identical
+/// tracks the equal-weight optimum is the half vehicle's (both groups of
+/// the full fixture, the four tandem wheels and the left tandem, share as
+/// the half vehicle's tandem), to 10 µm of diameter (the optimiser stops
+/// within 1 µm; the bump runs agree to the integrator's tolerance).
+#[test]
+fn identical_tracks_give_the_half_vehicles_conductor_sizing() {
+    let (half, full) = (fixture("saglam2016.json"), fixture("saglam2016-full.json"));
+    let h =
+        hps_study::optimise_weighted(&half, &hps_study::SizingSettings::default(), 0.5).unwrap();
+    let s = hps_study::SizingSettings {
+        coherence: Some(Coherence::One),
+        ..Default::default()
+    };
+    let f = hps_study::optimise_weighted(&full, &s, 0.5).unwrap();
+    assert_eq!(f.status, hps_study::ScpStatus::Converged);
+    let (dh, df) = (h.x[0], f.x[0]);
+    assert!((dh - df).abs() < 1e-5, "half {dh} m vs full {df} m");
+    let (a, b) = (h.measures.dynamic_percent, f.measures.dynamic_percent);
+    assert!((a - b).abs() < 1e-4 * a, "DLSC {a} vs {b}");
+}

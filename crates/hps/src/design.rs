@@ -251,7 +251,7 @@ pub fn half_layout_only(v: &Vehicle, verb: &str) -> Result<()> {
     if v.layout == hps_model::vehicle::Layout::Full {
         bail!(
             "hps {verb}: vehicle {:?} has \"layout\": \"full\" (both sides, MODEL.md 6), which this command does not handle yet; \
-             linearise, frf, simulate, table2 and table3 do",
+             linearise, frf, simulate, table2, table3, optimise and report do",
             v.name
         );
     }

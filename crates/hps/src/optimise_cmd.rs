@@ -42,6 +42,10 @@ pub struct Args {
     /// Conductor diameter bounds lo,hi, mm.
     #[arg(long, default_value = "5,40", value_name = "LO,HI")]
     pub bounds_mm: BoundsMm,
+    /// Coherence of the two tracks of a full-layout vehicle: `isotropic` (the
+    /// default, with the vehicle's track spacing), `one` or a CSV table.
+    #[arg(long, value_name = "isotropic|one|FILE")]
+    pub coherence: Option<crate::args::CoherenceArg>,
     /// Minimise the worst DLSC over the speeds (minimax) instead of the mean.
     #[arg(long)]
     pub worst: bool,
@@ -371,7 +375,6 @@ pub fn compute(
     drivers: Drivers,
     on_progress: &(dyn Fn(hps_study::SizingProgress) + Sync),
 ) -> Result<Output> {
-    crate::design::half_layout_only(vehicle, "optimise")?;
     let sizing = Sizing::new(vehicle, s)?.with_progress(on_progress);
     let weighted = drivers
         .weight
@@ -392,14 +395,17 @@ pub fn compute(
 
 pub fn run(a: Args) -> Result<()> {
     let vehicle = a.law.apply(&io::read_vehicle(&a.vehicle)?);
-    let s = settings(
-        a.class,
-        a.band_cycles_per_m.0,
-        &a.speeds_kmh.0,
-        a.bounds_mm.0,
-        a.worst,
-        !a.no_reynolds_limit && laminar(&vehicle),
-    );
+    let s = SizingSettings {
+        coherence: crate::args::CoherenceArg::resolve(a.coherence.as_ref(), &vehicle)?,
+        ..settings(
+            a.class,
+            a.band_cycles_per_m.0,
+            &a.speeds_kmh.0,
+            a.bounds_mm.0,
+            a.worst,
+            !a.no_reynolds_limit && laminar(&vehicle),
+        )
+    };
     let drivers = Drivers::from_flags(a.weight, a.pareto, a.schedule);
     // Progress on stderr when it is a terminal.
     let bar = crate::progress::Bar::new(drivers.solves(&s), 1);
@@ -437,11 +443,21 @@ pub fn run(a: Args) -> Result<()> {
     }
     let (static_text, dynamic_text) = measures_text(&vehicle, a.worst);
     outln!(
-        "Conductor sizing: static = {static_text}; dynamic = {dynamic_text} at {:?} km/h on ISO 8608 class {} ({}-{} cycles/m), stochastic valve linearisation at each speed{}",
+        "Conductor sizing: static = {static_text}; dynamic = {dynamic_text} at {:?} km/h on ISO 8608 class {} ({}-{} cycles/m{}), stochastic valve linearisation at each speed{}",
         s.speeds_kmh,
         s.road_class.letter(),
         s.band.n_min(),
         s.band.n_max(),
+        vehicle
+            .road_track_spacing_m()
+            .map(|_| format!(
+                "; two tracks, coherence {}",
+                s.coherence
+                    .clone()
+                    .unwrap_or_else(|| hps_study::default_coherence(&vehicle))
+                    .describe()
+            ))
+            .unwrap_or_default(),
         if s.max_reynolds.is_some() { "; constraint: conductor Re <= 2300 on the bump" } else { "" }
     );
     if let Some(w) = &weighted {

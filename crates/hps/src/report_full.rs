@@ -53,6 +53,9 @@ struct VariantResult {
     two_track: Vec<SpectralLoadSharing>,
     /// The same on identical tracks (the paper's single track).
     single_track: Vec<SpectralLoadSharing>,
+    /// The equal-weight conductor sizing of this interconnection (None:
+    /// unconnected).
+    sizing: Option<hps_study::WeightedOptimum>,
 }
 
 #[derive(Serialize)]
@@ -80,7 +83,6 @@ struct FullStudyJson<'a> {
     coherence: String,
     variants: &'a [VariantResult],
     time_domain_check: &'a hps_study::TimeDomainLoadSharing,
-    omitted: Vec<String>,
 }
 
 /// A short label of a vehicle's interconnection: its conductors' unit
@@ -149,6 +151,20 @@ fn analyse(v: &Variant) -> Result<VariantResult> {
     };
     let two_track = spectral(&reference.coherence)?;
     let single_track = spectral(&Coherence::One)?;
+    let sizing = if v.vehicle.conductors.is_empty() {
+        None
+    } else {
+        let w =
+            hps_study::optimise_weighted(&v.vehicle, &hps_study::SizingSettings::default(), 0.5)?;
+        if w.status != hps_study::ScpStatus::Converged {
+            bail!(
+                "{}: the conductor sizing did not converge ({:?})",
+                v.label,
+                w.status
+            );
+        }
+        Some(w)
+    };
     for s in two_track.iter().chain(&single_track) {
         if !s.quadrature_converged {
             bail!(
@@ -190,6 +206,7 @@ fn analyse(v: &Variant) -> Result<VariantResult> {
         },
         two_track,
         single_track,
+        sizing,
     })
 }
 
@@ -386,6 +403,26 @@ pub fn build(
     text.push(format!(
         "Over a 5 km/h bump under the left wheels only, the spread of the left tandem wheels' peak tyre forces: {bump_line}."
     ));
+    let sized: Vec<String> = results
+        .iter()
+        .filter_map(|r| {
+            r.sizing.as_ref().map(|w| {
+                format!(
+                    "{} d = {:.1} mm (peak imbalance {:.2} %, mean DLSC {:.2} %)",
+                    r.label,
+                    w.x[0] * 1e3,
+                    w.measures.static_measure * 100.0,
+                    w.measures.dynamic_percent
+                )
+            })
+        })
+        .collect();
+    if !sized.is_empty() {
+        text.push(format!(
+            "Sized at equal weight on static and dynamic sharing (g): {}.",
+            sized.join("; ")
+        ));
+    }
     let mut answer = vec![Block::Paragraph(text.join(" "))];
     if !facts.is_empty() {
         answer.push(Block::KeyFacts(facts));
@@ -393,8 +430,7 @@ pub fn build(
     answer.push(Block::Note(
         "Simplified (MODEL.md 6): the units act vertically and the roll axis is not modelled; products of inertia are \
          neglected; a payload has no lateral position in the statics; double-acting units (rod-side chambers), which \
-         roll-resistant interconnections need, are outside the model. The conductor sizing (optimiser) does not run on a \
-         full-layout vehicle yet: the designs here are the files' own."
+         roll-resistant interconnections need, are outside the model."
             .into(),
     ));
     sections.push(Section {
@@ -663,6 +699,41 @@ pub fn build(
         ],
     });
 
+    // (g) Sizing.
+    let mut st = Table::new([
+        "interconnection",
+        "chosen_diameter_mm",
+        "static_peak_imbalance_percent",
+        "mean_dlsc_percent",
+        "iterations",
+    ])?;
+    for r in &results {
+        if let Some(w) = &r.sizing {
+            st.push_row(vec![
+                Cell::Text(r.label.clone()),
+                Cell::Num(w.x[0] * 1e3),
+                Cell::Num(w.measures.static_measure * 100.0),
+                Cell::Num(w.measures.dynamic_percent),
+                Cell::Num(w.iterations as f64),
+            ])?;
+        }
+    }
+    let st_csv = files.csv("tables/sizing.csv", &st);
+    sections.push(Section {
+        id: "sizing".into(),
+        title: "(g) Conductor sizing of each interconnection".into(),
+        blocks: vec![Block::Table {
+            table: st,
+            caption: format!(
+                "The equal-weight optimum (w = 0.5) of each interconnection on clarabel, as hps optimise: static = largest \
+                 peak imbalance over the 5 km/h bump of the groups a line reaches, dynamic = mean spectral DLSC of those \
+                 groups at 60-90 km/h on the two-track road (coherence {coherence}); conductor Re <= 2300 on the bump"
+            ),
+            csv: st_csv,
+            sig_digits: 4,
+        }],
+    });
+
     sections.push(parameters_section(&mut files, vehicle)?);
 
     let page = Page {
@@ -687,9 +758,6 @@ pub fn build(
         coherence,
         variants: &results,
         time_domain_check: &td,
-        omitted: vec![
-            "conductor sizing (the optimiser does not run on a full-layout vehicle yet)".into(),
-        ],
     };
     files.add("study.json", io::json_text(&study)?);
     Ok((files, html))
