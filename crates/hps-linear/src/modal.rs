@@ -115,7 +115,24 @@ fn classify(model: &Model, share: &[f64], phi: impl Fn(usize) -> c64) -> ModeKin
         .max_by(|&i, &j| share[i].total_cmp(&share[j]))
         .unwrap_or(0);
     if k >= lay.n_mech() {
-        return ModeKind::Conductor(model.conductors[k - lay.n_mech()].name.clone());
+        // Every line carrying at least half the dominant one's energy (two
+        // symmetric lines share a mode equally): "ML-RR + MR-RL".
+        let n = lay.n_mech();
+        let lines: Vec<usize> = (0..model.conductors.len())
+            .filter(|&c| share.get(n + c).is_some_and(|&e| e >= 0.5 * share[k]))
+            .collect();
+        let names: Vec<&str> = lines
+            .iter()
+            .map(|&c| model.conductors[c].name.as_str())
+            .collect();
+        // Two lines: their volumes in or against the direction each file
+        // gives (`from` → `to`).
+        let phase = match lines[..] {
+            [a, b] if (phi(n + a) * phi(n + b).conj()).re >= 0.0 => " in phase",
+            [_, _] => " anti-phase",
+            _ => "",
+        };
+        return ModeKind::Conductor(format!("{}{phase}", names.join(" + ")));
     }
     let kin = &model.kinematics;
     let axle = match kin.coords[k] {

@@ -93,6 +93,20 @@ fn the_half_vehicles_modes_are_symmetric_modes_of_the_full_one() {
     for l in ["roll", "warp", "tramp F"] {
         assert!(labels.iter().any(|x| x == l), "{l} not in {labels:?}");
     }
+    // The two lines' modes: the symmetric one (both sides' flows in phase)
+    // is the half vehicle's conductor mode, the other is new.
+    let conductor = |label: &str| {
+        f.iter()
+            .find(|m| m.kind.label() == label)
+            .unwrap_or_else(|| panic!("{label} not in {labels:?}"))
+    };
+    let half_line = h.iter().find(|m| m.kind.label() == "conductor MR").unwrap();
+    let in_phase = conductor("conductor MR-L + MR-R in phase");
+    assert!(
+        (in_phase.eigenvalue - half_line.eigenvalue).norm() <= 1e-9 * half_line.eigenvalue.norm()
+    );
+    let anti = conductor("conductor MR-L + MR-R anti-phase");
+    assert!((anti.eigenvalue - half_line.eigenvalue).norm() > 1e-6 * half_line.eigenvalue.norm());
 }
 
 /// Spectral DLSC of the left tandem (one side's group, the paper's) equals

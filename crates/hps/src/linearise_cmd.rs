@@ -251,8 +251,10 @@ pub fn run(args: Args) -> Result<()> {
     }
     outln!();
     outln!("Modes ({} states)", lin.state_space.n_states());
+    // The label column fits the longest label (26 at least, as before).
+    let w = ms.iter().map(|m| m.kind.label().len()).fold(26, usize::max);
     outln!(
-        "  {:<26} {:>12} {:>12} {:>10} {:>24}",
+        "  {:<w$} {:>12} {:>12} {:>10} {:>24}",
         "mode",
         "f_n [Hz]",
         "f_d [Hz]",
@@ -261,7 +263,7 @@ pub fn run(args: Args) -> Result<()> {
     );
     for m in ms {
         outln!(
-            "  {:<26} {:>12.4} {:>12.4} {:>10.4} {:>11.4} {:+11.4}j",
+            "  {:<w$} {:>12.4} {:>12.4} {:>10.4} {:>11.4} {:+11.4}j",
             m.kind.label(),
             m.natural_hz,
             m.damped_hz,

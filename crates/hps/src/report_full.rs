@@ -513,6 +513,7 @@ pub fn build(
     );
     let mut ft = Table::new([
         "interconnection",
+        "wheel",
         "track",
         "frequency_hz",
         "magnitude_kn_per_m",
@@ -522,29 +523,34 @@ pub fn build(
         let m = Model::new(&v.vehicle)?;
         let spec = ValveArg::Stochastic.resolve(&m)?;
         let h = track_response(&m, &spec.valve, speed, &grid)?;
-        let i = station(&m, "ML")?;
-        for (track, hs) in [("left", &h.left[i]), ("right", &h.right[i])] {
-            let mag: Vec<f64> = hs.iter().map(|z| z.norm() * 1e-3).collect();
-            let phase = hps_frf::unwrap_phase_deg(hs);
-            for k in 0..grid.len() {
-                ft.push_row(vec![
-                    Cell::Text(r.label.clone()),
-                    Cell::Text(track.into()),
-                    Cell::Num(h.freq_hz[k]),
-                    Cell::Num(mag[k]),
-                    Cell::Num(phase[k]),
-                ])?;
+        let shown = station(&m, "ML")?;
+        for (i, wheel) in h.stations.iter().enumerate() {
+            for (track, hs) in [("left", &h.left[i]), ("right", &h.right[i])] {
+                let mag: Vec<f64> = hs.iter().map(|z| z.norm() * 1e-3).collect();
+                let phase = hps_frf::unwrap_phase_deg(hs);
+                for k in 0..grid.len() {
+                    ft.push_row(vec![
+                        Cell::Text(r.label.clone()),
+                        Cell::Text(wheel.clone()),
+                        Cell::Text(track.into()),
+                        Cell::Num(h.freq_hz[k]),
+                        Cell::Num(mag[k]),
+                        Cell::Num(phase[k]),
+                    ])?;
+                }
+                if i == shown {
+                    fig.curves.push(BodeCurve {
+                        label: format!("{}, {track} track", r.label),
+                        frequency: h.freq_hz.clone(),
+                        magnitude: mag,
+                        phase,
+                    });
+                }
             }
-            fig.curves.push(BodeCurve {
-                label: format!("{}, {track} track", r.label),
-                frequency: h.freq_hz.clone(),
-                magnitude: mag,
-                phase,
-            });
         }
     }
     let svg = files.add("figures/track_frf_ML.svg", hps_report::bode_svg(&fig)?);
-    let ft_csv = files.csv("tables/track_frf_ML.csv", &ft);
+    let ft_csv = files.csv("tables/track_frf.csv", &ft);
     sections.push(Section {
         id: "frf".into(),
         title: "(c) Tyre force per track input".into(),
@@ -557,7 +563,7 @@ pub fn build(
                     .into(),
             },
             Block::Paragraph(format!(
-                "Data: {} (every interconnection, both tracks).",
+                "Data: {} (every wheel's tyre force per metre of each track, every interconnection).",
                 ft_csv.unwrap_or_default()
             )),
         ],

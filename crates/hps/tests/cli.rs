@@ -692,11 +692,7 @@ fn bad_two_track_inputs_fail_with_the_flag_named_and_write_nothing() {
         "reference_road.track_spacing_m = 1.9: expected no value in a half-layout file",
     );
     expect_failure(
-        &FULL.replacen(
-            "\"speed_m_per_s\": 25.0",
-            "\"speed_m_per_s\": 25.0,\n \"track_spacing_m\": -1",
-            1,
-        ),
+        &FULL.replacen("\"track_spacing_m\": 1.9", "\"track_spacing_m\": -1", 1),
         "reference_road.track_spacing_m = -1",
     );
 }
