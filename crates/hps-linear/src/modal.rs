@@ -118,9 +118,12 @@ fn classify(model: &Model, share: &[f64], phi: impl Fn(usize) -> c64) -> ModeKin
         // Every line carrying at least half the dominant one's energy (two
         // symmetric lines share a mode equally): "ML-RR + MR-RL".
         let n = lay.n_mech();
-        let lines: Vec<usize> = (0..model.conductors.len())
+        let mut lines: Vec<usize> = (0..model.conductors.len())
             .filter(|&c| share.get(n + c).is_some_and(|&e| e >= 0.5 * share[k]))
             .collect();
+        if lines.is_empty() {
+            lines.push(k - n);
+        }
         let names: Vec<&str> = lines
             .iter()
             .map(|&c| model.conductors[c].name.as_str())

@@ -46,6 +46,7 @@ impl DelayedResponse {
         model: &hps_model::Model,
         road: &RoadSpectrum,
     ) -> Result<Self, StudyError> {
+        road.coherence.clone().validated()?;
         let delays_s = axle_delays(model, road);
         let g = Mat::zeros(evaluator.outputs().len(), evaluator.inputs().len());
         let shifts = vec![c64::new(1.0, 0.0); delays_s.len()];

@@ -821,6 +821,31 @@ impl Monitor<'_> {
 struct SizedGroup {
     index: usize,
     axles: Vec<usize>,
+    /// The wheels whose bump peaks are compared with each other: all of
+    /// them in the half vehicle; in the full one the wheels of each track
+    /// (a lateral difference, which a static CG offset makes and no
+    /// diameter removes, is not a load-sharing error), unless no track has
+    /// two of the group's wheels.
+    parts: Vec<Vec<usize>>,
+}
+
+/// [`SizedGroup::parts`] of a group's wheel stations.
+fn track_parts(model: &Model, stations: &[usize]) -> Vec<Vec<usize>> {
+    let parts: Vec<Vec<usize>> = (0..model.n_tracks())
+        .map(|t| {
+            stations
+                .iter()
+                .copied()
+                .filter(|&i| model.station_track(i) == t)
+                .collect::<Vec<_>>()
+        })
+        .filter(|p| p.len() >= 2)
+        .collect();
+    if parts.is_empty() {
+        vec![stations.to_vec()]
+    } else {
+        parts
+    }
 }
 
 /// Evaluates the designs of one driver, through the [`Cache`] it shares
@@ -862,9 +887,13 @@ impl<'a> Evaluator<'a> {
         let model = Model::new(base).map_err(StudyError::from)?;
         let groups = sized_groups(base)
             .into_iter()
-            .map(|g| SizedGroup {
-                index: g,
-                axles: model.group_stations(&base.groups[g].axles),
+            .map(|g| {
+                let axles = model.group_stations(&base.groups[g].axles);
+                SizedGroup {
+                    index: g,
+                    parts: track_parts(&model, &axles),
+                    axles,
+                }
             })
             .collect();
         let kerb = match &settings.static_measure {
@@ -902,12 +931,11 @@ impl<'a> Evaluator<'a> {
         let ns = self
             .groups
             .iter()
-            .map(|g| {
-                let n = g.axles.len();
-                match s.static_measure {
-                    StaticMeasure::BumpPeakImbalance => n * (n - 1),
-                    StaticMeasure::KerbLsc { .. } => 2 * n,
+            .map(|g| match s.static_measure {
+                StaticMeasure::BumpPeakImbalance => {
+                    g.parts.iter().map(|p| p.len() * (p.len() - 1)).sum()
                 }
+                StaticMeasure::KerbLsc { .. } => 2 * g.axles.len(),
             })
             .sum();
         let nd = match s.dynamic_measure {
@@ -1114,9 +1142,11 @@ impl<'a> Evaluator<'a> {
             (StaticMeasure::BumpPeakImbalance, Some(b)) if b.finished => {
                 let mut c = Vec::new();
                 for g in &self.groups {
-                    let f: Vec<f64> = g.axles.iter().map(|&i| b.peak_tyre_force_n[i]).collect();
                     let start = c.len();
-                    c.extend(pair_differences(&f));
+                    for p in &g.parts {
+                        let f: Vec<f64> = p.iter().map(|&i| b.peak_tyre_force_n[i]).collect();
+                        c.extend(pair_differences(&f));
+                    }
                     ranges.push(start..c.len());
                 }
                 c
@@ -1227,9 +1257,10 @@ impl<'a> Evaluator<'a> {
             .groups
             .iter()
             .map(|g| {
-                let (first, last) = (g.axles[0], g.axles[g.axles.len() - 1]);
-                let mean = g.axles.iter().map(|&i| peak_tyre_force_n[i]).sum::<f64>()
-                    / g.axles.len() as f64;
+                // Along one track: the first part's first and last wheel.
+                let p = &g.parts[0];
+                let (first, last) = (p[0], p[p.len() - 1]);
+                let mean = p.iter().map(|&i| peak_tyre_force_n[i]).sum::<f64>() / p.len() as f64;
                 (peak_tyre_force_n[first] - peak_tyre_force_n[last]) / mean
             })
             .collect();

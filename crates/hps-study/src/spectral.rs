@@ -54,7 +54,9 @@ pub struct SpectralAxle {
 pub struct SpectralGroup {
     pub name: String,
     pub axles: Vec<String>,
-    /// DLSC of each axle of the group, %, in the order of `axles`.
+    /// DLSC of each wheel station of the group, %: in the order of `axles`
+    /// for the half vehicle; for a full one each named axle's left and
+    /// right wheel (`Model::group_stations`).
     pub dlsc_percent_per_axle: Vec<f64>,
     /// The largest of them (for two axles they are equal), %.
     pub dlsc_percent: f64,

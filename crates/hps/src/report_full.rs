@@ -7,7 +7,7 @@
 //! Every number in the texts is read from the computed results; the answer
 //! section compares them and says which interconnection does what.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use hps_linear::{linearise, modes, Mode, OutputSet};
 use hps_model::{solve_statics, Model, StaticCase, Vehicle};
 use hps_report::{Block, BodeCurve, BodeFigure, Cell, KeyFact, Page, Section, Table};
@@ -98,15 +98,15 @@ fn interconnection(v: &Vehicle) -> String {
         .join(" + ")
 }
 
-/// The station index of a wheel name in the model.
-fn station(m: &Model, name: &str) -> Result<usize> {
-    m.axles
-        .iter()
-        .position(|a| a.name == name)
-        .with_context(|| format!("no wheel station {name}"))
+/// True if a line joins a left unit to a right one (it passes oil between
+/// the sides in roll).
+fn joins_sides(v: &Vehicle) -> bool {
+    let side = |unit: &str| v.units.iter().find(|u| u.name == unit).and_then(|u| u.side);
+    v.conductors.iter().any(|c| side(&c.from) != side(&c.to))
 }
 
-fn analyse(v: &Variant) -> Result<VariantResult> {
+/// `kerb_station`: the wheel station under the kerb.
+fn analyse(v: &Variant, kerb_station: usize) -> Result<VariantResult> {
     let m = Model::new(&v.vehicle)?;
     let spec = ValveArg::Stochastic.resolve(&m)?;
     let lin = linearise(&m, &spec.valve, OutputSet::tyre_forces_only())?;
@@ -124,7 +124,6 @@ fn analyse(v: &Variant) -> Result<VariantResult> {
     };
     let bump_full_width = bump(None)?;
     let bump_left_only = bump(Some(0))?;
-    let kerb_station = station(&m, "ML").or_else(|_| Ok::<_, anyhow::Error>(1))?;
     let sol = solve_statics(&m, &StaticCase::kerb(&m, kerb_station, KERB_M))?;
     let group_lsc = m
         .vehicle
@@ -154,13 +153,30 @@ fn analyse(v: &Variant) -> Result<VariantResult> {
     let sizing = if v.vehicle.conductors.is_empty() {
         None
     } else {
-        let w =
-            hps_study::optimise_weighted(&v.vehicle, &hps_study::SizingSettings::default(), 0.5)?;
-        if w.status != hps_study::ScpStatus::Converged {
+        // The settings of `hps optimise` (Re <= 2300 only under the laminar law).
+        let mut settings = hps_study::SizingSettings::default();
+        if !crate::optimise_cmd::laminar(&v.vehicle) {
+            settings.max_reynolds = None;
+        }
+        let w = hps_study::optimise_weighted(&v.vehicle, &settings, 0.5)?;
+        if w.status != hps_study::ScpStatus::Converged
+            || !w.measures.stochastic_converged
+            || w.measures.failure.is_some()
+        {
             bail!(
-                "{}: the conductor sizing did not converge ({:?})",
+                "{}: the conductor sizing did not converge ({:?}{}{})",
                 v.label,
-                w.status
+                w.status,
+                if w.measures.stochastic_converged {
+                    ""
+                } else {
+                    "; a stochastic valve linearisation did not converge"
+                },
+                w.measures
+                    .failure
+                    .as_ref()
+                    .map(|f| format!("; {f}"))
+                    .unwrap_or_default()
             );
         }
         Some(w)
@@ -215,19 +231,13 @@ fn mode<'a>(r: &'a VariantResult, label: &str) -> Option<&'a Mode> {
     r.modes.iter().find(|m| m.kind.label() == label)
 }
 
-/// Group index by name.
-fn group(v: &Vehicle, name: &str) -> Option<usize> {
-    v.groups.iter().position(|g| g.name == name)
-}
-
 /// `max |LSC − 1|` of a list.
 fn worst_lsc(l: &[f64]) -> f64 {
     l.iter().map(|x| (x - 1.0).abs()).fold(0.0, f64::max)
 }
 
-/// The largest peak minus the smallest over the left tandem wheels of a
-/// bump row, kN.
-fn left_tandem_spread(r: &Table2Row, left: &[usize]) -> f64 {
+/// The largest peak minus the smallest over some wheels of a bump row, kN.
+fn peak_spread(r: &Table2Row, left: &[usize]) -> f64 {
     let p: Vec<f64> = left.iter().map(|&i| r.axles[i].peak_kn).collect();
     p.iter().copied().fold(f64::MIN, f64::max) - p.iter().copied().fold(f64::MAX, f64::min)
 }
@@ -247,9 +257,10 @@ pub fn build(
             );
         }
         let names = |v: &Vehicle| v.units.iter().map(|u| u.name.clone()).collect::<Vec<_>>();
-        if names(c) != names(vehicle) || c.groups != vehicle.groups {
+        let axles = |v: &Vehicle| v.axles.iter().map(|a| a.name.clone()).collect::<Vec<_>>();
+        if names(c) != names(vehicle) || c.groups != vehicle.groups || axles(c) != axles(vehicle) {
             bail!(
-                "--compare {path}: vehicle {:?} must have the same units and groups as {:?} (only the interconnection may differ)",
+                "--compare {path}: vehicle {:?} must have the same axles, units and groups as {:?} (only the interconnection may differ)",
                 c.name,
                 vehicle.name
             );
@@ -272,12 +283,50 @@ pub fn build(
         });
     }
     let model0 = Model::new(vehicle)?;
+    if vehicle.groups.is_empty() {
+        bail!(
+            "hps report: vehicle {:?} has no group (`groups` is empty): the full-vehicle study compares the load sharing of a group of wheels",
+            vehicle.name
+        );
+    }
+    // The group the answer speaks of: the first one a line reaches (else
+    // the first); the kerb and the FRF figure are under its first left wheel.
+    let focus = hps_study::sized_groups(vehicle)
+        .first()
+        .copied()
+        .unwrap_or(0);
+    let focus_stations = model0.group_stations(&vehicle.groups[focus].axles);
+    let left_focus: Vec<usize> = focus_stations
+        .iter()
+        .copied()
+        .filter(|&i| model0.station_track(i) == 0)
+        .collect();
+    let wheel = left_focus
+        .first()
+        .or(focus_stations.first())
+        .copied()
+        .unwrap_or(0);
+    let wheel_name = model0.axles[wheel].name.clone();
+    let focus_text = format!(
+        "group {} ({})",
+        vehicle.groups[focus].name,
+        focus_stations
+            .iter()
+            .map(|&i| model0.axles[i].name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     let reference = RoadSpectrum::reference(vehicle)?;
     let coherence = reference.coherence.describe();
 
     // The variants in parallel, and the time-domain check beside them.
     let (results, td) = rayon::join(
-        || variants.par_iter().map(analyse).collect::<Result<Vec<_>>>(),
+        || {
+            variants
+                .par_iter()
+                .map(|v| analyse(v, wheel))
+                .collect::<Result<Vec<_>>>()
+        },
         || {
             let road = reference.at_speed(Speed::from_kmh(90.0).expect("90 km/h"));
             time_domain_load_sharing(
@@ -299,9 +348,6 @@ pub fn build(
 
     let mut files = Files::default();
     let mut sections = Vec::new();
-    let tandem = group(vehicle, "tandem").unwrap_or(0);
-    let tandem_left = group(vehicle, "tandem-left").unwrap_or(tandem);
-    let left_tandem: Vec<usize> = model0.group_stations(&vehicle.groups[tandem_left].axles);
     let last = SPEEDS_KMH.len() - 1;
 
     // The answer.
@@ -309,7 +355,7 @@ pub fn build(
     let mut facts = Vec::new();
     let mut text = Vec::new();
     if let Some(alt) = results.get(1).filter(|_| compare.is_some()) {
-        let dl = |r: &VariantResult| r.two_track[last].groups[tandem].dlsc_percent;
+        let dl = |r: &VariantResult| r.two_track[last].groups[focus].dlsc_percent;
         let roll = |r: &VariantResult| mode(r, "roll").map_or(f64::NAN, |m| m.natural_hz);
         let (better, worse) = if dl(base) <= dl(alt) {
             (base, alt)
@@ -318,15 +364,19 @@ pub fn build(
         };
         let unconnected = results.last().filter(|r| r.label == "unconnected");
         text.push(format!(
-            "On the two-track road at {:.0} km/h the {} interconnection shares the tandem's dynamic load better of the two: DLSC \
-             of the four tandem wheels {:.2} % against {:.2} % for {}.{}",
+            "On the two-track road at {:.0} km/h the {} interconnection shares the dynamic load of {focus_text} better of the two: \
+             DLSC {:.2} % against {:.2} % for {}.{}",
             SPEEDS_KMH[last],
             better.label,
             dl(better),
             dl(worse),
             worse.label,
             unconnected
-                .map(|u| if dl(u) < dl(better) {
+                .map(|u| if dl(u) < dl(better)
+                    && [base, alt].iter().all(|r| {
+                        worst_lsc(&r.kerb.group_lsc[focus]) < worst_lsc(&u.kerb.group_lsc[focus])
+                    })
+                {
                     format!(
                         " Both raise it above the unconnected truck's {:.2} %: as in the paper, the lines trade dynamic load \
                          sharing for static sharing (below).",
@@ -337,55 +387,65 @@ pub fn build(
                 })
                 .unwrap_or_default()
         ));
-        let (stiff, soft) = if roll(base) >= roll(alt) {
-            (base, alt)
+        let (stiff, soft, v_soft, v_stiff) = if roll(base) >= roll(alt) {
+            (base, alt, &variants[1].vehicle, &variants[0].vehicle)
         } else {
-            (alt, base)
+            (alt, base, &variants[0].vehicle, &variants[1].vehicle)
         };
-        text.push(format!(
-            "In roll the {} lines stay shut and the body rolls at {:.2} Hz; the {} lines pass oil between the sides in roll, \
-             which lowers the roll mode to {:.2} Hz (roll stiffness falls as the frequency squared, to {:.0} %).",
-            stiff.label,
-            roll(stiff),
-            soft.label,
-            roll(soft),
-            100.0 * (roll(soft) / roll(stiff)).powi(2)
-        ));
+        if roll(stiff).is_finite() && roll(soft).is_finite() {
+            let why = if joins_sides(v_soft) && !joins_sides(v_stiff) {
+                format!(
+                    ": the {} lines join the two sides and pass oil between them in roll, the {} lines do not",
+                    soft.label, stiff.label
+                )
+            } else {
+                String::new()
+            };
+            text.push(format!(
+                "The body rolls at {:.2} Hz with {} and at {:.2} Hz with {} (roll stiffness, as the frequency squared, {:.0} %){why}.",
+                roll(stiff),
+                stiff.label,
+                roll(soft),
+                soft.label,
+                100.0 * (roll(soft) / roll(stiff)).powi(2)
+            ));
+        }
         for r in [base, alt] {
             facts.push(KeyFact {
-                label: format!("Tandem DLSC, {}", r.label),
+                label: format!("DLSC {}, {}", vehicle.groups[focus].name, r.label),
                 value: format!("{:.2} %", dl(r)),
                 detail: format!(
                     "two tracks at {:.0} km/h; one track: {:.2} %",
-                    SPEEDS_KMH[last], r.single_track[last].groups[tandem].dlsc_percent
+                    SPEEDS_KMH[last], r.single_track[last].groups[focus].dlsc_percent
                 ),
             });
-            facts.push(KeyFact {
-                label: format!("Roll mode, {}", r.label),
-                value: format!("{:.2} Hz", roll(r)),
-                detail: format!(
-                    "warp {:.2} Hz",
-                    mode(r, "warp").map_or(f64::NAN, |m| m.natural_hz)
-                ),
-            });
+            if let Some(m) = mode(r, "roll") {
+                facts.push(KeyFact {
+                    label: format!("Roll mode, {}", r.label),
+                    value: format!("{:.2} Hz", m.natural_hz),
+                    detail: mode(r, "warp")
+                        .map(|w| format!("warp {:.2} Hz", w.natural_hz))
+                        .unwrap_or_default(),
+                });
+            }
         }
     } else {
         text.push(format!(
-            "The {} interconnection on a two-track road: tandem DLSC {:.2} % at {:.0} km/h (one track: {:.2} %). Give --compare \
+            "The {} interconnection on a two-track road: DLSC of {focus_text} {:.2} % at {:.0} km/h (one track: {:.2} %). Give --compare \
              with an alternative interconnection to compare them.",
             base.label,
-            base.two_track[last].groups[tandem].dlsc_percent,
+            base.two_track[last].groups[focus].dlsc_percent,
             SPEEDS_KMH[last],
-            base.single_track[last].groups[tandem].dlsc_percent
+            base.single_track[last].groups[focus].dlsc_percent
         ));
     }
     let kerb_line = results
         .iter()
-        .map(|r| format!("{} {:.3}", r.label, worst_lsc(&r.kerb.group_lsc[tandem])))
+        .map(|r| format!("{} {:.3}", r.label, worst_lsc(&r.kerb.group_lsc[focus])))
         .collect::<Vec<_>>()
         .join(", ");
     text.push(format!(
-        "Static sharing on a {:.0} mm kerb under wheel {}: largest |LSC - 1| of the tandem's four wheels {kerb_line}.",
+        "Static sharing on a {:.0} mm kerb under wheel {}: largest |LSC - 1| of {focus_text}: {kerb_line}.",
         KERB_M * 1e3,
         base.kerb.station
     ));
@@ -395,13 +455,18 @@ pub fn build(
             format!(
                 "{} {:.1} kN",
                 r.label,
-                left_tandem_spread(&r.bump_left_only, &left_tandem)
+                peak_spread(&r.bump_left_only, &left_focus)
             )
         })
         .collect::<Vec<_>>()
         .join(", ");
     text.push(format!(
-        "Over a 5 km/h bump under the left wheels only, the spread of the left tandem wheels' peak tyre forces: {bump_line}."
+        "Over a 5 km/h bump under the left wheels only, the spread of the peak tyre forces of {}: {bump_line}.",
+        left_focus
+            .iter()
+            .map(|&i| model0.axles[i].name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
     ));
     let sized: Vec<String> = results
         .iter()
@@ -449,7 +514,8 @@ pub fn build(
             Block::Paragraph(format!(
                 "{}. Both sides of the truck: body heave, pitch and roll; per axle heave and roll (solid) or one unsprung mass \
                  per wheel (independent); one hydro-pneumatic unit per wheel station; conductors between any two units. The \
-                 half vehicle of the paper is the special case of identical tracks (checked to 1e-9 in the tests). Physics: \
+                 half vehicle of the paper is the special case of identical tracks (checked to 1e-9 in the tests for the \
+                 paper's truck). Physics: \
                  shared/MODEL.md section 6.",
                 vehicle.name
             )),
@@ -506,7 +572,7 @@ pub fn build(
     let speed = reference.speed;
     let mut fig = BodeFigure::new(
         format!(
-            "Tyre force of wheel ML per metre of each road track at {:.0} km/h (wheelbase delays included)",
+            "Tyre force of wheel {wheel_name} per metre of each road track at {:.0} km/h (wheelbase delays included)",
             speed.mps() * 3.6
         ),
         "|H| [kN/m]",
@@ -523,7 +589,7 @@ pub fn build(
         let m = Model::new(&v.vehicle)?;
         let spec = ValveArg::Stochastic.resolve(&m)?;
         let h = track_response(&m, &spec.valve, speed, &grid)?;
-        let shown = station(&m, "ML")?;
+        let shown = wheel;
         for (i, wheel) in h.stations.iter().enumerate() {
             for (track, hs) in [("left", &h.left[i]), ("right", &h.right[i])] {
                 let mag: Vec<f64> = hs.iter().map(|z| z.norm() * 1e-3).collect();
@@ -549,7 +615,7 @@ pub fn build(
             }
         }
     }
-    let svg = files.add("figures/track_frf_ML.svg", hps_report::bode_svg(&fig)?);
+    let svg = files.add("figures/track_frf.svg", hps_report::bode_svg(&fig)?);
     let ft_csv = files.csv("tables/track_frf.csv", &ft);
     sections.push(Section {
         id: "frf".into(),
@@ -557,10 +623,11 @@ pub fn build(
         blocks: vec![
             Block::Figure {
                 src: svg,
-                caption: "The left track drives wheel ML through its own tyre; the right track through the solid axle's \
-                          roll, the body's roll and any line joining the two sides. At low wavenumbers the tracks are \
-                          coherent and the two inputs act together; the spectral analysis combines them with the coherence."
-                    .into(),
+                caption: format!(
+                    "The left track drives wheel {wheel_name} through its own tyre; the right track through a solid axle's \
+                     roll, the body's roll and any line joining the two sides. At low wavenumbers the tracks are coherent \
+                     and the two inputs act together; the spectral analysis combines them with the coherence."
+                ),
             },
             Block::Paragraph(format!(
                 "Data: {} (every wheel's tyre force per metre of each track, every interconnection).",
