@@ -488,7 +488,10 @@ pub fn build(
             sized.join("; ")
         ));
     }
-    let mut answer = vec![Block::Paragraph(text.join(" "))];
+    let mut answer = vec![Block::Paragraph(text[0].clone())];
+    if text.len() > 1 {
+        answer.push(Block::List(text[1..].to_vec()));
+    }
     if !facts.is_empty() {
         answer.push(Block::KeyFacts(facts));
     }
@@ -499,7 +502,7 @@ pub fn build(
             .into(),
     ));
     sections.push(Section {
-        id: "answer".into(),
+        id: "summary".into(),
         title: "The answer".into(),
         blocks: answer,
     });

@@ -229,6 +229,32 @@ fn the_committed_report_loads_in_a_real_browser() {
     assert!(png.len() > 20_000, "a blank page? {} bytes", png.len());
 }
 
+/// The committed full-vehicle report (`reports/saglam2016-full`) too: its
+/// figure loads, nothing is logged to the console, the answer comes first.
+#[test]
+fn the_committed_full_vehicle_report_loads_in_a_real_browser() {
+    let report = root().join("reports/saglam2016-full");
+    let d = scratch("full");
+    let Some(seen) = open_in_browser(&report, &d) else {
+        eprintln!("HPS_SKIP_BROWSER=1: the browser test did not run");
+        return;
+    };
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    let referenced: Vec<String> = hps_report::referenced_files(&html)
+        .into_iter()
+        .filter(|r| r.ends_with(".svg"))
+        .collect();
+    assert!(!referenced.is_empty());
+    let loaded: Vec<&String> = seen.images.iter().map(|(s, _, _)| s).collect();
+    for r in &referenced {
+        assert!(loaded.contains(&r), "{r} is referenced but not an <img>");
+    }
+    assert_eq!(figures_that_did_not_load(&seen), Vec::<String>::new());
+    assert!(seen.console.is_empty(), "console: {:?}", seen.console);
+    let pos = |id: &str| seen.headings.iter().position(|h| h == id);
+    assert!(pos("summary").expect("a summary") < pos("model").expect("a model section"));
+}
+
 /// The check can fail: with one figure deleted and one renamed in a copy,
 /// the browser reports exactly those two as not loaded.
 #[test]
