@@ -238,6 +238,7 @@ fn simulate_bump<'py>(
     speed_kmh: f64,
     height_m: f64,
     length_m: f64,
+    side: &str,
 ) -> PyResult<(Vec<String>, Bound<'py, PyBytes>)> {
     simulated(py, vehicle, &design, rtol, sample_rate_hz, |model| {
         simulate_cmd::bump_inputs(
@@ -245,7 +246,7 @@ fn simulate_bump<'py>(
             speed_kmh,
             height_m,
             length_m,
-            simulate_cmd::BumpWidth::Both,
+            parse_flag("--side", side)?,
         )
     })
 }
@@ -263,6 +264,7 @@ fn simulate_road<'py>(
     band: &str,
     seed: u64,
     distance_m: f64,
+    coherence: Option<&str>,
 ) -> PyResult<(Vec<String>, Bound<'py, PyBytes>)> {
     simulated(py, vehicle, &design, rtol, sample_rate_hz, |model| {
         let spec = hps_road::RandomRoadSpec {
@@ -271,7 +273,11 @@ fn simulate_road<'py>(
             length: distance_m,
             seed,
         };
-        simulate_cmd::road_inputs(model, &spec, speed_kmh, None)
+        let coherence = coherence
+            .map(|c| parse_flag::<hps::args::CoherenceArg>("--coherence", c))
+            .transpose()?;
+        let coherence = hps::args::CoherenceArg::resolve(coherence.as_ref(), &model.vehicle)?;
+        simulate_cmd::road_inputs(model, &spec, speed_kmh, coherence.as_ref())
     })
 }
 
@@ -302,17 +308,24 @@ fn table3(
     seed: u64,
     distance_m: f64,
     spectral_only: bool,
+    coherence: Option<&str>,
 ) -> PyResult<String> {
     call(py, || {
         let v = designed(vehicle, &design)?;
-        let settings = tables_cmd::table3_settings(
-            parse_flag("--class", class)?,
-            parse_flag::<BandArg>("--band", band)?.0,
-            &parse_flag::<SpeedsKmh>("--speeds-kmh", speeds_kmh)?.0,
-            seed,
-            distance_m,
-            spectral_only,
-        )?;
+        let coherence = coherence
+            .map(|c| parse_flag::<hps::args::CoherenceArg>("--coherence", c))
+            .transpose()?;
+        let settings = hps_study::Table3Settings {
+            coherence: hps::args::CoherenceArg::resolve(coherence.as_ref(), &v)?,
+            ..tables_cmd::table3_settings(
+                parse_flag("--class", class)?,
+                parse_flag::<BandArg>("--band", band)?.0,
+                &parse_flag::<SpeedsKmh>("--speeds-kmh", speeds_kmh)?.0,
+                seed,
+                distance_m,
+                spectral_only,
+            )?
+        };
         let t = hps_study::table3(
             &v,
             &parse_flag::<Designs>("--designs", designs)?.0,

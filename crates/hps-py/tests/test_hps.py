@@ -276,6 +276,31 @@ def test_simulate_road_equals_the_cli_csv_bit_for_bit(cli, tmp_path, vehicle):
         assert np.array_equal(got[k], ref[k]), k
 
 
+def test_the_full_vehicles_one_sided_bump_and_two_track_road_equal_the_cli(cli, tmp_path, vehicle):
+    full_fix = "fixtures/saglam2016-full.json"
+    full = hps.Vehicle.from_file(ROOT / full_fix)
+    cli("simulate", "bump", full_fix, "--side", "left", "--out", tmp_path / "b")
+    ref = read_csv(tmp_path / "b" / "bump.csv")  # reference: hps simulate bump --side left
+    got = full.simulate_bump(side="left")
+    assert list(got) == list(ref)
+    for k in ref:
+        assert np.array_equal(got[k], ref[k]), k
+    # Limit case: the right wheels' road stays flat, the left ones reach 0.1 m.
+    assert np.max(np.abs(got["z_r_MR_m"])) == 0.0 and abs(np.max(got["z_r_ML_m"]) - 0.1) < 1e-3
+    cli("simulate", "road", full_fix, "--speed-kmh", "60", "--distance-m", "100", "--coherence", "one",
+        "--out", tmp_path / "r")
+    ref = read_csv(tmp_path / "r" / "road.csv")
+    got = full.simulate_road(60, distance_m=100, coherence="one")
+    for k in ref:
+        assert np.array_equal(got[k], ref[k]), k
+    # Identical tracks: left and right road heights are equal.
+    assert np.array_equal(got["z_r_ML_m"], got["z_r_MR_m"])
+    with pytest.raises(hps.HpsError, match="half vehicle"):
+        vehicle.simulate_bump(side="left")
+    with pytest.raises(hps.HpsError, match="--side"):
+        full.simulate_bump(side="middle")
+
+
 # ---------------------------------------------------------------- tables
 
 
@@ -298,6 +323,16 @@ def test_table3_equals_the_cli_json(cli, tmp_path, vehicle):
     got = vehicle.table3(designs="20", speeds_kmh=[80], distance_m=150, seed=5)
     assert got == ref
     assert got["cells"][0]["time_domain_dlsc_percent"] is not None
+
+    # The full vehicle on identical tracks: the half vehicle's spectral DLSC
+    # (the special case of MODEL.md 6), to 1e-9.
+    full = hps.Vehicle.from_file(ROOT / "fixtures" / "saglam2016-full.json")
+    t = full.table3(designs="20", speeds_kmh=[90], spectral_only=True, coherence="one")
+    h = vehicle.table3(designs="20", speeds_kmh=[90], spectral_only=True)
+    a, b = t["cells"][0]["spectral_dlsc_percent"], h["cells"][0]["spectral_dlsc_percent"]
+    assert abs(a - b) <= 1e-9 * b
+    with pytest.raises(hps.HpsError, match="coherence"):
+        vehicle.table3(designs="20", speeds_kmh=[90], spectral_only=True, coherence="isotropic")
 
 
 # ---------------------------------------------------------------- report

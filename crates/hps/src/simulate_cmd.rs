@@ -129,6 +129,15 @@ pub enum BumpWidth {
     Right,
 }
 
+impl std::str::FromStr for BumpWidth {
+    type Err = String;
+    /// The flag's values, for the Python front end (`both`, `left`, `right`).
+    fn from_str(s: &str) -> Result<Self, String> {
+        <BumpWidth as clap::ValueEnum>::from_str(s, false)
+            .map_err(|_| "expected `both`, `left` or `right`".into())
+    }
+}
+
 /// `simulate bump`'s protocol (MODEL.md §3.9): the axle inputs over a
 /// `height_m × length_m` bump at `speed_kmh` under the wheels of `width`
 /// (the other track flat), and the run's end time, s.

@@ -278,8 +278,11 @@ class Vehicle:
         conductor_dynamics: Optional[str] = None,
         rtol: float = 1e-7,
         sample_rate_hz: float = 200.0,
+        side: str = "both",
     ) -> Dict[str, np.ndarray]:
-        """``hps simulate bump``: the nonlinear run over the 1 - cos bump.
+        """``hps simulate bump``: the nonlinear run over the 1 - cos bump
+        (``side``: ``"both"``, or ``"left"``/``"right"`` for a full-layout
+        vehicle's one-sided bump).
 
         Returns the histories as ``{column: numpy array}``, named as the CSV's
         columns (``time_s``, ``z_r_F_m``, ``F_t_F_n``, ...). A run that stops
@@ -288,7 +291,7 @@ class Vehicle:
         design = _design(conductor_diameter_mm, unconnected, conductor_friction, conductor_dynamics)
         names, raw = _hps.simulate_bump(
             self._json, design, float(rtol), float(sample_rate_hz),
-            float(speed_kmh), float(height_m), float(length_m),
+            float(speed_kmh), float(height_m), float(length_m), str(side),
         )
         return _columns(names, raw)
 
@@ -305,14 +308,17 @@ class Vehicle:
         conductor_dynamics: Optional[str] = None,
         rtol: float = 1e-7,
         sample_rate_hz: float = 200.0,
+        coherence: Optional[str] = None,
     ) -> Dict[str, np.ndarray]:
         """``hps simulate road``: the nonlinear run on a seeded ISO 8608 road
         (class A-E, band in cycles/m, analysed length in m), columns as in
-        the CSV."""
+        the CSV. ``coherence`` (a full-layout vehicle): ``"isotropic"`` (the
+        default), ``"one"`` or the path of a coherence CSV, as ``--coherence``."""
         design = _design(conductor_diameter_mm, unconnected, conductor_friction, conductor_dynamics)
         names, raw = _hps.simulate_road(
             self._json, design, float(rtol), float(sample_rate_hz), float(speed_kmh),
             road_class, _join(band_cycles_per_m), int(seed), float(distance_m),
+            coherence,
         )
         return _columns(names, raw)
 
@@ -342,6 +348,7 @@ class Vehicle:
         spectral_only: bool = False,
         conductor_friction: Optional[str] = None,
         conductor_dynamics: Optional[str] = None,
+        coherence: Optional[str] = None,
     ) -> Dict[str, Any]:
         """``hps table3 --json`` as a Python object: tandem DLSC (percent),
         spectral and (unless ``spectral_only``) time domain."""
@@ -356,6 +363,7 @@ class Vehicle:
                 int(seed),
                 float(distance_m),
                 bool(spectral_only),
+                coherence,
             )
         )
 

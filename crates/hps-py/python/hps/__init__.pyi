@@ -88,6 +88,7 @@ class Vehicle:
         conductor_dynamics: Optional[str] = ...,
         rtol: float = ...,
         sample_rate_hz: float = ...,
+        side: str = ...,
     ) -> Dict[str, npt.NDArray[np.float64]]: ...
     def simulate_road(
         self,
@@ -102,6 +103,7 @@ class Vehicle:
         conductor_dynamics: Optional[str] = ...,
         rtol: float = ...,
         sample_rate_hz: float = ...,
+        coherence: Optional[str] = ...,
     ) -> Dict[str, npt.NDArray[np.float64]]: ...
     def table2(
         self,
@@ -120,6 +122,7 @@ class Vehicle:
         spectral_only: bool = ...,
         conductor_friction: Optional[str] = ...,
         conductor_dynamics: Optional[str] = ...,
+        coherence: Optional[str] = ...,
     ) -> Dict[str, Any]: ...
     def optimise(
         self,
