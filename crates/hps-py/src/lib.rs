@@ -395,6 +395,7 @@ fn report(
     friction: Option<&str>,
     dynamics: Option<&str>,
     designs: Option<&str>,
+    compare: Option<&str>,
 ) -> PyResult<usize> {
     call(py, || {
         let out = Path::new(out);
@@ -404,17 +405,20 @@ fn report(
         let designs = designs
             .map(|d| parse_flag::<Designs>("--designs", d))
             .transpose()?;
-        let built = report_cmd::build(
+        let compare = compare
+            .map(|p| io::read_vehicle(Path::new(p)).map(|v| (v, p)))
+            .transpose()?;
+        let built = report_cmd::build_study(
             &self::vehicle(vehicle)?,
             source,
+            compare.as_ref().map(|(v, p)| (v, *p)),
             spectral_only,
             law,
             designs.as_ref().map(|d| d.0.as_slice()),
             &bar,
         );
         bar.finish();
-        let (files, _) = built?;
-        report_cmd::write(out, files)
+        report_cmd::write(out, built?)
     })
 }
 

@@ -350,6 +350,20 @@ def test_report_writes_the_cli_report_byte_for_byte(cli, tmp_path):
         assert (a / rel).read_bytes() == (b / rel).read_bytes(), rel
 
 
+def test_report_options_follow_the_vehicles_layout_as_the_cli(cli, tmp_path):
+    full = "fixtures/saglam2016-full.json"
+    # --compare is for a full-layout vehicle; --spectral-only for a half one.
+    for args, kwargs, needle in [
+        ((FIX, "--compare", full), dict(vehicle=FIX, compare=full), "--compare applies"),
+        ((full, "--spectral-only"), dict(vehicle=full, spectral_only=True), "apply to a half-layout"),
+    ]:
+        err = _cli_error(cli, "report", *args, "--out", tmp_path / "cli")
+        assert needle in err
+        with pytest.raises(hps.HpsError, match=needle):
+            hps.report(out=tmp_path / "py", **kwargs)
+        assert not (tmp_path / "py").exists() and not (tmp_path / "cli").exists()
+
+
 # ---------------------------------------------------------------- errors
 
 

@@ -1174,46 +1174,67 @@ pub fn write(out: &Path, files: Files) -> Result<usize> {
     Ok(n)
 }
 
+/// The study of any vehicle file, as `hps report` builds it (the CLI and
+/// the Python package both call this): the paper's study of a half-layout
+/// vehicle, or for a full-layout one the comparison of its interconnection
+/// with `compare` (`(vehicle, source)`, optional) and the unconnected truck.
+///
+/// # Errors
+/// Options that do not apply to the vehicle's layout, and those of the
+/// two builders.
+pub fn build_study(
+    vehicle: &Vehicle,
+    source: &str,
+    compare: Option<(&Vehicle, &str)>,
+    spectral_only: bool,
+    law: crate::design::ConductorLawArgs,
+    designs: Option<&[Design]>,
+    bar: &crate::progress::Bar,
+) -> Result<Files> {
+    if vehicle.layout == hps_model::vehicle::Layout::Full {
+        if designs.is_some() || spectral_only {
+            bail!("hps report: --designs and --spectral-only apply to a half-layout vehicle; a full-layout report studies the files' own interconnections");
+        }
+        let base = law.apply(vehicle);
+        let compare = compare.map(|(v, p)| (law.apply(v), p));
+        let (files, _) =
+            crate::report_full::build(&base, source, compare.as_ref().map(|(v, p)| (v, *p)))?;
+        return Ok(files);
+    }
+    if compare.is_some() {
+        bail!("hps report: --compare applies to a full-layout vehicle (\"layout\": \"full\", MODEL.md 6)");
+    }
+    Ok(build(vehicle, source, spectral_only, law, designs, bar)?.0)
+}
+
 pub fn run(a: Args) -> Result<()> {
     let t0 = std::time::Instant::now();
     // Refuse a target of the wrong kind before the long computation.
     io::check_folder_target(&a.out).with_context(|| format!("--out {}", a.out.display()))?;
     let vehicle = io::read_vehicle(&a.vehicle)?;
-    if vehicle.layout == hps_model::vehicle::Layout::Full {
-        if a.designs.is_some() || a.spectral_only {
-            bail!("hps report: --designs and --spectral-only apply to a half-layout vehicle; a full-layout report studies the files' own interconnections");
-        }
-        let compare = a
-            .compare
-            .as_ref()
-            .map(|p| Ok::<_, anyhow::Error>((io::read_vehicle(p)?, p.display().to_string())))
-            .transpose()?;
-        let base = a.law.apply(&vehicle);
-        let compare = compare.map(|(v, p)| (a.law.apply(&v), p));
-        let (files, _) = crate::report_full::build(
-            &base,
-            &a.vehicle.display().to_string(),
-            compare.as_ref().map(|(v, p)| (v, p.as_str())),
-        )?;
-        return wrote(&a.out, files, t0);
-    }
-    if a.compare.is_some() {
-        bail!("hps report: --compare applies to a full-layout vehicle (\"layout\": \"full\", MODEL.md 6)");
-    }
-    let solves = hps_study::SizingSettings::default().study_solves(REPORT_FRONT_POINTS)
-        + crate::report_beyond::full_law_sizing_settings().study_solves(REPORT_FRONT_POINTS);
+    let compare = a
+        .compare
+        .as_ref()
+        .map(|p| Ok::<_, anyhow::Error>((io::read_vehicle(p)?, p.display().to_string())))
+        .transpose()?;
+    let solves = if vehicle.layout == hps_model::vehicle::Layout::Full {
+        0
+    } else {
+        hps_study::SizingSettings::default().study_solves(REPORT_FRONT_POINTS)
+            + crate::report_beyond::full_law_sizing_settings().study_solves(REPORT_FRONT_POINTS)
+    };
     let bar = crate::progress::Bar::new(solves, 2);
-    let built = build(
+    let built = build_study(
         &vehicle,
         &a.vehicle.display().to_string(),
+        compare.as_ref().map(|(v, p)| (v, p.as_str())),
         a.spectral_only,
         a.law,
         a.designs.as_ref().map(|d| d.0.as_slice()),
         &bar,
     );
     bar.finish();
-    let (files, _) = built?;
-    wrote(&a.out, files, t0)
+    wrote(&a.out, built?, t0)
 }
 
 /// Writes the report and says where.

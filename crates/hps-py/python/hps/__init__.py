@@ -469,12 +469,15 @@ def report(
     conductor_friction: Optional[str] = None,
     conductor_dynamics: Optional[str] = None,
     designs: Optional[Union[str, Sequence[_Design]]] = None,
+    compare: Optional[Union[str, os.PathLike]] = None,
 ) -> int:
     """``hps report``: writes the whole study to the folder ``out`` (replaced
     as a whole; an existing folder must be empty or an hps report) and
     returns the number of files. ``vehicle`` is a file path or a
     :class:`Vehicle`; ``designs`` (``"unconnected"`` and/or diameters in
-    mm) is ``--designs`` (default: the paper's)."""
+    mm) is ``--designs`` (default: the paper's); ``compare`` (a full-layout
+    vehicle only) is ``--compare``, the vehicle file of another
+    interconnection of the same truck."""
     if not isinstance(vehicle, Vehicle):
         vehicle = Vehicle.from_file(vehicle)
     source = vehicle.source if vehicle.source is not None else f"<Python Vehicle {vehicle.name!r}>"
@@ -486,4 +489,5 @@ def report(
         conductor_friction,
         conductor_dynamics,
         None if designs is None else _join(designs),
+        None if compare is None else os.fspath(compare),
     )

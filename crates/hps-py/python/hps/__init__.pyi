@@ -155,4 +155,5 @@ def report(
     conductor_friction: Optional[str] = ...,
     conductor_dynamics: Optional[str] = ...,
     designs: Optional[Union[str, Sequence[_Design]]] = ...,
+    compare: Optional[Union[str, os.PathLike[str]]] = ...,
 ) -> int: ...
