@@ -135,6 +135,48 @@ struct StaticsJson {
 
 /// The last section of a report: every vehicle-file field with its value
 /// and source, collapsed, and its CSV (`tables/parameters.csv`).
+/// Section (b)'s words on the kerb, from the computed load shares: the
+/// largest `|LSC − 1|` of the connected designs and of the unconnected one.
+fn kerb_text(
+    base: &Vehicle,
+    group: &[usize],
+    several: Option<&str>,
+    connected: Option<f64>,
+    unconnected: Option<f64>,
+) -> String {
+    let Some(&first) = group.first() else {
+        return String::new();
+    };
+    let names: Vec<&str> = group.iter().map(|&i| base.axles[i].name.as_str()).collect();
+    let mut t = format!(
+        "Off-design statics (beyond the paper): a 50 mm kerb under axle {}, the first of {}, gas charges fixed at the \
+         design point.",
+        base.axles[first].name,
+        several.map_or_else(
+            || format!("group {} ({})", base.groups[0].name, names.join(", ")),
+            str::to_string
+        ),
+    );
+    match connected {
+        Some(w) if w <= 1e-9 => t.push_str(
+            " Connected, the group's units keep one pressure and share exactly (every LSC = 1 to 1e-9)",
+        ),
+        Some(w) => t.push_str(&format!(
+            " Connected, the largest |LSC - 1| is {w:.3} (not every unit of the group is joined)"
+        )),
+        None => {}
+    }
+    if let Some(u) = unconnected {
+        t.push_str(&format!(
+            "{} the group is statically indeterminate and shares unequally (largest |LSC - 1| {u:.3}).",
+            if connected.is_some() { "; unconnected," } else { " Unconnected," }
+        ));
+    } else {
+        t.push('.');
+    }
+    t
+}
+
 pub(crate) fn parameters_section(files: &mut Files, v: &Vehicle) -> Result<Section> {
     let params = parameter_table(v)?;
     let csv = files.csv("tables/parameters.csv", &params);
@@ -510,29 +552,48 @@ pub fn build(
     let (modal, design_modes) = modal_table(&designs, &base, &mut valves)?;
     let modal_csv = files.csv("tables/modes.csv", &modal);
     let mut statics = Vec::new();
-    let mut kerb = Table::new([
-        "design",
-        "kerb_under",
-        "kerb_height_m",
-        "lsc_intermediate",
-        "lsc_rear",
-    ])?;
-    if let Some(g) = base.groups.first() {
-        let idx: Vec<usize> = g.axles.iter().filter_map(|a| base.axle_index(a)).collect();
+    // The kerb under the first axle of the first group; one LSC column per
+    // axle of that group (the paper's tandem: lsc_M, lsc_R).
+    let kerb_group: Vec<usize> = base
+        .groups
+        .first()
+        .map(|g| g.axles.iter().filter_map(|a| base.axle_index(a)).collect())
+        .unwrap_or_default();
+    let mut kerb = Table::new(
+        ["design", "kerb_under", "kerb_height_m"]
+            .into_iter()
+            .map(String::from)
+            .chain(
+                kerb_group
+                    .iter()
+                    .map(|&i| format!("lsc_{}", base.axles[i].name)),
+            )
+            .collect::<Vec<_>>(),
+    )?;
+    // The largest |LSC − 1| of the connected designs and of the unconnected one.
+    let (mut worst_connected, mut worst_unconnected) = (0.0f64, None::<f64>);
+    if let Some(&first) = kerb_group.first() {
+        let idx = &kerb_group;
         for d in &designs {
             let m = Model::new(&d.apply(&base)?)?;
-            let s = solve_statics(&m, &StaticCase::kerb(&m, idx[0], 0.05))?;
-            let lsc = s.lsc(&idx);
-            kerb.push_row(vec![
+            let s = solve_statics(&m, &StaticCase::kerb(&m, first, 0.05))?;
+            let lsc = s.lsc(idx);
+            let worst = lsc.iter().map(|l| (l - 1.0).abs()).fold(0.0, f64::max);
+            if !m.conductors.is_empty() {
+                worst_connected = worst_connected.max(worst);
+            } else {
+                worst_unconnected = Some(worst_unconnected.unwrap_or(0.0).max(worst));
+            }
+            let mut row = vec![
                 Cell::Text(d.label()),
-                Cell::Text(base.axles[idx[0]].name.clone()),
+                Cell::Text(base.axles[first].name.clone()),
                 Cell::Num(0.05),
-                Cell::Num(lsc[0]),
-                Cell::Num(*lsc.get(1).unwrap_or(&f64::NAN)),
-            ])?;
+            ];
+            row.extend(lsc.iter().map(|&l| Cell::Num(l)));
+            kerb.push_row(row)?;
             statics.push(StaticsJson {
                 design: d.label(),
-                kerb_axle: base.axles[idx[0]].name.clone(),
+                kerb_axle: base.axles[first].name.clone(),
                 kerb_height_m: 0.05,
                 tandem_lsc: lsc,
             });
@@ -552,17 +613,13 @@ pub fn build(
             )),
             Block::Table { table: eq, caption: "Static equilibrium per unit".into(), csv: eq_csv, sig_digits: 5 },
             Block::Table { table: modal.clone(), caption: "Modes under the stochastic valve linearisation".into(), csv: modal_csv, sig_digits: 4 },
-            Block::Paragraph(match &first_group {
-                None => "Off-design statics (beyond the paper): a 50 mm kerb under the intermediate axle, gas charges fixed at \
-                 the design point. The conductor equalises the tandem exactly (LSC = 1); the unconnected tandem is \
-                 statically indeterminate and shares unequally."
-                    .into(),
-                Some(g) => format!(
-                    "Off-design statics (beyond the paper): a 50 mm kerb under the first axle of {g}, gas charges fixed at \
-                     the design point, the load shares of that group's first two axles. A conductor equalises its group exactly \
-                     (LSC = 1); unconnected, the group is statically indeterminate and shares unequally."
-                ),
-            }),
+            Block::Paragraph(kerb_text(
+                &base,
+                &kerb_group,
+                first_group.as_deref(),
+                connected.then_some(worst_connected),
+                worst_unconnected,
+            )),
             Block::Table { table: kerb, caption: "Static load sharing on a kerb".into(), csv: kerb_csv, sig_digits: 4 },
         ],
     });
