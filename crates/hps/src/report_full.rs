@@ -460,14 +460,17 @@ pub fn build(
         })
         .collect::<Vec<_>>()
         .join(", ");
-    text.push(format!(
-        "Over a 5 km/h bump under the left wheels only, the spread of the peak tyre forces of {}: {bump_line}.",
-        left_focus
-            .iter()
-            .map(|&i| model0.axles[i].name.as_str())
-            .collect::<Vec<_>>()
-            .join(", ")
-    ));
+    // A spread needs two left wheels in the group.
+    if left_focus.len() >= 2 {
+        text.push(format!(
+            "Over a 5 km/h bump under the left wheels only, the spread of the peak tyre forces of {}: {bump_line}.",
+            left_focus
+                .iter()
+                .map(|&i| model0.axles[i].name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
     let sized: Vec<String> = results
         .iter()
         .filter_map(|r| {
