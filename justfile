@@ -13,6 +13,10 @@ lint:
 report:
     cargo run --release -p hps -- report fixtures/saglam2016.json --out reports/saglam2016
 
+# The full-vehicle study: per-side lines against diagonal ones (MODEL.md 6).
+report-full:
+    cargo run --release -p hps -- report fixtures/saglam2016-full.json --compare fixtures/saglam2016-full-diagonal.json --out reports/saglam2016-full
+
 # The paper's tables.
 tables:
     cargo run --release -p hps -- table2 fixtures/saglam2016.json
