@@ -647,6 +647,13 @@ impl Model {
         }
     }
 
+    /// The road track of every wheel station, in station order.
+    pub fn station_tracks(&self) -> Vec<usize> {
+        (0..self.axles.len())
+            .map(|j| self.station_track(j))
+            .collect()
+    }
+
     /// Number of road tracks the wheel stations run on: 2 in the full
     /// layout, 1 in the half vehicle.
     pub fn n_tracks(&self) -> usize {

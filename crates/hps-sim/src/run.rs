@@ -9,7 +9,10 @@ use hps_model::{ConductorDynamics, ConductorFriction, Internals, Model, ModelErr
 use hps_ode::{
     integrate, AcceptedStep, Control, IntegrationError, Observer, Settings, Status, Tolerance,
 };
-use hps_road::{AxleInputs, RoadInput, RoadProfile, Speed, SpeedBump};
+use hps_road::{
+    AxleInputs, Coherence, RampIn, RandomRoad, RandomRoadSpec, RoadInput, RoadProfile, Speed,
+    SpeedBump, TwoTrackRoad,
+};
 
 use crate::weighting::Weighting;
 
@@ -809,6 +812,40 @@ pub fn bump_protocol(
     Ok((inputs, t_end))
 }
 
+/// The inputs of `model` on the ISO 8608 road of `spec` at `speed`, faded
+/// in over the first `ramp_in_s` of travel, the front axle at road position
+/// 0 at t = 0: one track, or for a full vehicle on tracks of `coherence`
+/// below one the two-track road (MODEL.md §6; its left track is the
+/// single-track road bit for bit).
+///
+/// # Errors
+/// Those of the road's synthesis, the ramp and [`AxleInputs::with_tracks`].
+pub fn random_road_inputs(
+    model: &Model,
+    spec: &RandomRoadSpec,
+    coherence: &Coherence,
+    speed: Speed,
+    ramp_in_s: f64,
+) -> Result<AxleInputs<RampIn<RandomRoad>>, SimError> {
+    let ramp = |r: RandomRoad| RampIn::over_duration(r, 0.0, ramp_in_s, speed);
+    let (roads, track) = if model.n_tracks() == 2 && *coherence != Coherence::One {
+        let two = TwoTrackRoad::synthesize(spec, coherence)?;
+        (
+            vec![ramp(two.left)?, ramp(two.right)?],
+            model.station_tracks(),
+        )
+    } else {
+        (
+            vec![ramp(RandomRoad::synthesize(spec)?)?],
+            vec![0; model.axles.len()],
+        )
+    };
+    let positions = model.axles.iter().map(|a| a.x).collect();
+    Ok(AxleInputs::with_tracks(
+        roads, track, speed, positions, 0.0,
+    )?)
+}
+
 /// [`bump_protocol`] with the bump under the wheels of one road track only
 /// (`Some(0)` left, `Some(1)` right; the other track flat: a one-sided bump
 /// of a full vehicle, MODEL.md §6) or under every wheel (`None`).
@@ -832,7 +869,7 @@ pub fn bump_protocol_on_track(
             Some(t) if t < model.n_tracks() && model.n_tracks() == 2 => {
                 let mut roads = vec![None, None];
                 roads[t] = Some(bump);
-                (roads, (0..n).map(|j| model.station_track(j)).collect())
+                (roads, model.station_tracks())
             }
             Some(t) => return Err(SimError::Setting {
                 field: "bump track",

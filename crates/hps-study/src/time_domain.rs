@@ -21,10 +21,9 @@ use hps_metrics::{lateral_transfer, time_domain_metrics};
 use hps_model::Model;
 use hps_ode::{integrate, OdeSystem, SampleClock, SampleObserver, Settings, Status, Tolerance};
 use hps_road::{
-    AxleInputs, Band, Coherence, RampIn, RandomRoad, RandomRoadSpec, RoadClass, RoadInput,
-    RoadProfile, Speed, TwoTrackRoad,
+    AxleInputs, Band, Coherence, RandomRoadSpec, RoadClass, RoadInput, RoadProfile, Speed,
 };
-use hps_sim::{simulate, RunStatus, SimSettings};
+use hps_sim::{random_road_inputs, simulate, RunStatus, SimSettings};
 use serde::Serialize;
 
 use crate::error::positive;
@@ -195,24 +194,14 @@ pub fn time_domain_load_sharing(
         length: protocol.length_m,
         seed: protocol.seed,
     };
-    let ramp = |r: RandomRoad| RampIn::over_duration(r, 0.0, protocol.ramp_in_s, protocol.speed);
-    // A full vehicle on tracks of coherence below one runs on the two-track
-    // road (its left track is the single-track road bit for bit).
-    let (roads, track) = if model.n_tracks() == 2 && protocol.coherence != Coherence::One {
-        let two = TwoTrackRoad::synthesize(&spec, &protocol.coherence)?;
-        let track = (0..model.axles.len())
-            .map(|j| model.station_track(j))
-            .collect();
-        (vec![ramp(two.left)?, ramp(two.right)?], track)
-    } else {
-        (
-            vec![ramp(RandomRoad::synthesize(&spec)?)?],
-            vec![0; model.axles.len()],
-        )
-    };
-    let positions: Vec<f64> = model.axles.iter().map(|a| a.x).collect();
-    let last = positions.iter().copied().fold(0.0, f64::max);
-    let inputs = AxleInputs::with_tracks(roads, track, protocol.speed, positions, 0.0)?;
+    let inputs = random_road_inputs(
+        model,
+        &spec,
+        &protocol.coherence,
+        protocol.speed,
+        protocol.ramp_in_s,
+    )?;
+    let last = inputs.axle_positions().iter().copied().fold(0.0, f64::max);
     let fs = protocol.sample_rate_hz;
     let first = ((protocol.ramp_in_s + last / v + protocol.settling_s) * fs - 1e-9).ceil() as usize;
     let n = (protocol.length_m / v * fs).round() as usize;

@@ -171,13 +171,6 @@ pub fn bump_inputs(
     )?)
 }
 
-/// The road track of each wheel station of `model`.
-pub fn track_of(model: &Model) -> Vec<usize> {
-    (0..model.axles.len())
-        .map(|j| model.station_track(j))
-        .collect()
-}
-
 /// `simulate road`'s synthetic road: an ISO 8608 road of `spec`, ramped in
 /// over 3 s, at `speed_kmh`; for a full vehicle two tracks of `coherence`
 /// (`None`: the vehicle's default); the axle inputs and the run's end time, s.
@@ -190,23 +183,12 @@ pub fn road_inputs(
     in_range("--speed-kmh", speed_kmh, lim::ROAD_SPEED_KMH)?;
     in_range("--distance-m", spec.length, lim::DISTANCE_M)?;
     let speed = Speed::from_kmh(speed_kmh).with_context(|| format!("--speed-kmh = {speed_kmh}"))?;
-    let positions: Vec<f64> = model.axles.iter().map(|x| x.x).collect();
     let t_end = 6.0 + spec.length / speed.mps() + positions_last(model) / speed.mps();
     let coherence = coherence
         .cloned()
         .unwrap_or_else(|| hps_study::default_coherence(&model.vehicle));
-    let ramp = |r: RandomRoad| RampIn::over_duration(r, 0.0, 3.0, speed);
-    let (roads, track) = if model.n_tracks() == 2 && coherence != hps_road::Coherence::One {
-        let two = hps_road::TwoTrackRoad::synthesize(spec, &coherence)?;
-        (vec![ramp(two.left)?, ramp(two.right)?], track_of(model))
-    } else {
-        (
-            vec![ramp(RandomRoad::synthesize(spec)?)?],
-            vec![0; positions.len()],
-        )
-    };
     Ok((
-        AxleInputs::with_tracks(roads, track, speed, positions, 0.0)?,
+        hps_sim::random_road_inputs(model, spec, &coherence, speed, 3.0)?,
         t_end,
     ))
 }
@@ -347,7 +329,7 @@ pub fn run(which: Which) -> Result<()> {
                 }
                 let (x0, x1) = roads[0].range();
                 let track = if roads.len() == 2 {
-                    track_of(&model)
+                    model.station_tracks()
                 } else {
                     vec![0; positions.len()]
                 };
