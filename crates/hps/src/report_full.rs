@@ -56,6 +56,10 @@ struct VariantResult {
     /// The equal-weight conductor sizing of this interconnection (None:
     /// unconnected).
     sizing: Option<hps_study::WeightedOptimum>,
+    /// Tyre force per track input at the reference speed, under the same
+    /// valve linearisation as the modes.
+    #[serde(skip)]
+    tracks: hps_study::TrackResponse,
 }
 
 #[derive(Serialize)]
@@ -111,6 +115,8 @@ fn analyse(v: &Variant, kerb_station: usize) -> Result<VariantResult> {
     let spec = ValveArg::Stochastic.resolve(&m)?;
     let lin = linearise(&m, &spec.valve, OutputSet::tyre_forces_only())?;
     let ms = modes(&m, &lin)?;
+    let reference = RoadSpectrum::reference(&m.vehicle)?;
+    let tracks = track_response(&m, &spec.valve, reference.speed, &track_grid()?)?;
     let design = Design::Unconnected; // a label only: the variant's own file
     let bump = |track| {
         let s = BumpSettings {
@@ -131,7 +137,6 @@ fn analyse(v: &Variant, kerb_station: usize) -> Result<VariantResult> {
         .iter()
         .map(|g| sol.lsc(&m.group_stations(&g.axles)))
         .collect();
-    let reference = RoadSpectrum::reference(&m.vehicle)?;
     let spectral = |coherence: &Coherence| -> Result<Vec<SpectralLoadSharing>> {
         SPEEDS_KMH
             .par_iter()
@@ -223,7 +228,13 @@ fn analyse(v: &Variant, kerb_station: usize) -> Result<VariantResult> {
         two_track,
         single_track,
         sizing,
+        tracks,
     })
+}
+
+/// The frequencies of the FRFs per track input.
+fn track_grid() -> Result<hps_frf::FrequencyGrid> {
+    Ok(hps_frf::FrequencyGrid::log_hz(0.2, 30.0, 300)?)
 }
 
 /// The first mode with this label.
@@ -574,7 +585,6 @@ pub fn build(
     });
 
     // (c) FRFs per track input.
-    let grid = hps_frf::FrequencyGrid::log_hz(0.2, 30.0, 300)?;
     let speed = reference.speed;
     let mut fig = BodeFigure::new(
         format!(
@@ -591,16 +601,14 @@ pub fn build(
         "magnitude_kn_per_m",
         "phase_deg",
     ])?;
-    for (v, r) in variants.iter().zip(&results) {
-        let m = Model::new(&v.vehicle)?;
-        let spec = ValveArg::Stochastic.resolve(&m)?;
-        let h = track_response(&m, &spec.valve, speed, &grid)?;
+    for r in &results {
+        let h = &r.tracks;
         let shown = wheel;
         for (i, wheel) in h.stations.iter().enumerate() {
             for (track, hs) in [("left", &h.left[i]), ("right", &h.right[i])] {
                 let mag: Vec<f64> = hs.iter().map(|z| z.norm() * 1e-3).collect();
                 let phase = hps_frf::unwrap_phase_deg(hs);
-                for k in 0..grid.len() {
+                for k in 0..h.freq_hz.len() {
                     ft.push_row(vec![
                         Cell::Text(r.label.clone()),
                         Cell::Text(wheel.clone()),
