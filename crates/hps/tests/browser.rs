@@ -182,29 +182,28 @@ fn figures_that_did_not_load(seen: &Seen) -> Vec<String> {
     v
 }
 
-#[test]
-fn the_committed_report_loads_in_a_real_browser() {
-    let report = root().join("reports/saglam2016");
-    let d = scratch("ok");
-    let Some(seen) = open_in_browser(&report, &d) else {
+/// Opens the committed report `report` in the browser and checks what
+/// every report must show there: each figure the HTML references (by
+/// hps_report's own parser) is an image with a non-zero natural size,
+/// the page logs nothing to the console, and the answer comes before the
+/// detailed sections. `None` when the browser test is skipped.
+fn check_committed_report(report: &Path, d: &Path) -> Option<Seen> {
+    let Some(seen) = open_in_browser(report, d) else {
         eprintln!("HPS_SKIP_BROWSER=1: the browser test did not run");
-        return;
+        return None;
     };
-    // Reference: the figures the HTML references (hps_report's own parser),
-    // each with a non-zero natural size in the browser.
     let html = std::fs::read_to_string(report.join("index.html")).unwrap();
     let referenced: Vec<String> = hps_report::referenced_files(&html)
         .into_iter()
         .filter(|r| r.ends_with(".svg") || r.ends_with(".png"))
         .collect();
+    assert!(!referenced.is_empty());
     let loaded: Vec<&String> = seen.images.iter().map(|(s, _, _)| s).collect();
     for r in &referenced {
         assert!(loaded.contains(&r), "{r} is referenced but not an <img>");
     }
-    assert!(seen.images.len() >= 10, "{:?}", seen.images);
     assert_eq!(figures_that_did_not_load(&seen), Vec::<String>::new());
     assert!(seen.console.is_empty(), "console: {:?}", seen.console);
-    // The answer comes before the detailed sections.
     let pos = |id: &str| seen.headings.iter().position(|h| h == id);
     let summary = pos("summary").expect("a summary section");
     let first_detail = pos("model").expect("the model section");
@@ -213,6 +212,16 @@ fn the_committed_report_loads_in_a_real_browser() {
         "summary at {summary}, model at {first_detail}: {:?}",
         seen.headings
     );
+    Some(seen)
+}
+
+#[test]
+fn the_committed_report_loads_in_a_real_browser() {
+    let d = scratch("ok");
+    let Some(seen) = check_committed_report(&root().join("reports/saglam2016"), &d) else {
+        return;
+    };
+    assert!(seen.images.len() >= 10, "{:?}", seen.images);
     // A screenshot of the top of the page, kept as a test artifact.
     let shot = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report-screenshot.png");
     std::fs::remove_file(&shot).ok();
@@ -233,26 +242,7 @@ fn the_committed_report_loads_in_a_real_browser() {
 /// figure loads, nothing is logged to the console, the answer comes first.
 #[test]
 fn the_committed_full_vehicle_report_loads_in_a_real_browser() {
-    let report = root().join("reports/saglam2016-full");
-    let d = scratch("full");
-    let Some(seen) = open_in_browser(&report, &d) else {
-        eprintln!("HPS_SKIP_BROWSER=1: the browser test did not run");
-        return;
-    };
-    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
-    let referenced: Vec<String> = hps_report::referenced_files(&html)
-        .into_iter()
-        .filter(|r| r.ends_with(".svg"))
-        .collect();
-    assert!(!referenced.is_empty());
-    let loaded: Vec<&String> = seen.images.iter().map(|(s, _, _)| s).collect();
-    for r in &referenced {
-        assert!(loaded.contains(&r), "{r} is referenced but not an <img>");
-    }
-    assert_eq!(figures_that_did_not_load(&seen), Vec::<String>::new());
-    assert!(seen.console.is_empty(), "console: {:?}", seen.console);
-    let pos = |id: &str| seen.headings.iter().position(|h| h == id);
-    assert!(pos("summary").expect("a summary") < pos("model").expect("a model section"));
+    check_committed_report(&root().join("reports/saglam2016-full"), &scratch("full"));
 }
 
 /// The check can fail: with one figure deleted and one renamed in a copy,
