@@ -624,7 +624,10 @@ impl Model {
         names
             .iter()
             .flat_map(|n| match self.vehicle.axle_index(n) {
-                Some(a) if full => vec![2 * a, 2 * a + 1],
+                Some(a) if full => {
+                    let (l, r) = Self::wheels_of(a);
+                    vec![l, r]
+                }
                 Some(a) => vec![a],
                 None => self
                     .axles
@@ -644,6 +647,22 @@ impl Model {
             station % 2
         } else {
             0
+        }
+    }
+
+    /// The (left, right) wheel stations of axle `a` in the full layout
+    /// (stations are axle-major, left then right).
+    fn wheels_of(a: usize) -> (usize, usize) {
+        (2 * a, 2 * a + 1)
+    }
+
+    /// The (left, right) wheel stations of every axle of a full vehicle, in
+    /// axle order; empty for the half vehicle (one wheel per axle).
+    pub fn axle_wheels(&self) -> Vec<(usize, usize)> {
+        if self.vehicle.layout == crate::vehicle::Layout::Full {
+            (0..self.vehicle.axles.len()).map(Self::wheels_of).collect()
+        } else {
+            Vec::new()
         }
     }
 

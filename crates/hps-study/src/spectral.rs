@@ -139,11 +139,7 @@ pub fn spectral_load_sharing(
     let no = na + nu;
     let mut all = vec![c64::new(0.0, 0.0); no * ns];
     // Full vehicle: the wheel pairs (left, right station) of each axle.
-    let pairs: Vec<(usize, usize)> = if model.n_tracks() == 2 {
-        (0..na / 2).map(|a| (2 * a, 2 * a + 1)).collect()
-    } else {
-        Vec::new()
-    };
+    let pairs = model.axle_wheels();
     let np = pairs.len();
 
     // Per-axle statistics and the valve flows in one quadrature: every axle

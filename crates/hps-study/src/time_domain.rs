@@ -319,16 +319,13 @@ pub fn time_domain_load_sharing(
             lsc: m.axles.iter().map(|a| a.lsc).collect(),
         });
     }
-    if model.n_tracks() == 2 {
-        for (a, axle) in model.vehicle.axles.iter().enumerate() {
-            let (l, r) = (2 * a, 2 * a + 1);
-            let t = lateral_transfer(&forces[l], &forces[r], [static_all[l], static_all[r]])?;
-            out.lateral_transfer.push(LateralTransfer {
-                axle: axle.name.clone(),
-                static_percent: 100.0 * t.static_fraction,
-                sigma_percent: 100.0 * t.sigma_fraction,
-            });
-        }
+    for (axle, (l, r)) in model.vehicle.axles.iter().zip(model.axle_wheels()) {
+        let t = lateral_transfer(&forces[l], &forces[r], [static_all[l], static_all[r]])?;
+        out.lateral_transfer.push(LateralTransfer {
+            axle: axle.name.clone(),
+            static_percent: 100.0 * t.static_fraction,
+            sigma_percent: 100.0 * t.sigma_fraction,
+        });
     }
     Ok(out)
 }
