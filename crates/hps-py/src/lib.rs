@@ -315,17 +315,15 @@ fn table3(
         let coherence = coherence
             .map(|c| parse_flag::<hps::args::CoherenceArg>("--coherence", c))
             .transpose()?;
-        let settings = hps_study::Table3Settings {
-            coherence: hps::args::CoherenceArg::resolve(coherence.as_ref(), &v)?,
-            ..tables_cmd::table3_settings(
-                parse_flag("--class", class)?,
-                parse_flag::<BandArg>("--band", band)?.0,
-                &parse_flag::<SpeedsKmh>("--speeds-kmh", speeds_kmh)?.0,
-                seed,
-                distance_m,
-                spectral_only,
-            )?
-        };
+        let settings = tables_cmd::table3_settings(
+            parse_flag("--class", class)?,
+            parse_flag::<BandArg>("--band", band)?.0,
+            &parse_flag::<SpeedsKmh>("--speeds-kmh", speeds_kmh)?.0,
+            seed,
+            distance_m,
+            spectral_only,
+            hps::args::CoherenceArg::resolve(coherence.as_ref(), &v)?,
+        )?;
         let t = hps_study::table3(
             &v,
             &parse_flag::<Designs>("--designs", designs)?.0,

@@ -203,7 +203,8 @@ pub fn run2(a: Table2Args) -> Result<()> {
 }
 
 /// Table 3's settings from the flags' values (checked: the distance's
-/// range and the time-domain histories' length).
+/// range and the time-domain histories' length; `coherence` as
+/// `args::CoherenceArg::resolve` gives it).
 pub fn table3_settings(
     class: RoadClass,
     band: Band,
@@ -211,6 +212,7 @@ pub fn table3_settings(
     seed: u64,
     distance_m: f64,
     spectral_only: bool,
+    coherence: Option<hps_road::Coherence>,
 ) -> Result<Table3Settings> {
     in_range("--distance-m", distance_m, lim::DISTANCE_M)?;
     if !spectral_only {
@@ -225,23 +227,22 @@ pub fn table3_settings(
         time_domain: !spectral_only,
         seed,
         length_m: distance_m,
+        coherence,
         ..Table3Settings::default()
     })
 }
 
 pub fn run3(a: Table3Args) -> Result<()> {
     let vehicle = base(&a.vehicle, &a.law)?;
-    let settings = Table3Settings {
-        coherence: crate::args::CoherenceArg::resolve(a.coherence.as_ref(), &vehicle)?,
-        ..table3_settings(
-            a.class,
-            a.band_cycles_per_m.0,
-            &a.speeds_kmh.0,
-            a.seed,
-            a.distance_m,
-            a.spectral_only,
-        )?
-    };
+    let settings = table3_settings(
+        a.class,
+        a.band_cycles_per_m.0,
+        &a.speeds_kmh.0,
+        a.seed,
+        a.distance_m,
+        a.spectral_only,
+        crate::args::CoherenceArg::resolve(a.coherence.as_ref(), &vehicle)?,
+    )?;
     let t = table3(&vehicle, &a.designs.0, &settings)?;
     let table = table3_table(&t)?;
     outln!(
