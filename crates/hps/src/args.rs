@@ -387,7 +387,11 @@ impl CoherenceArg {
             CoherenceArg::One => hps_road::Coherence::One,
             CoherenceArg::Table(path) => {
                 let text = std::fs::read_to_string(path).with_context(|| {
-                    format!("--coherence: cannot read the table {}", path.display())
+                    format!(
+                        "--coherence: cannot read the table {} (expected `isotropic`, `one` or the path of a \
+                         wavenumber_cycles_per_m,coherence CSV)",
+                        path.display()
+                    )
                 })?;
                 hps_road::Coherence::from_csv(&text)
                     .with_context(|| format!("--coherence: invalid table {}", path.display()))?
