@@ -74,6 +74,18 @@ pub fn dot(row: &Row, x: &[f64]) -> f64 {
     s
 }
 
+/// `(Σ c q[k], Σ c v[k])` over one row in one pass: a coordinate
+/// combination and its rate, each accumulated as [`dot`] does.
+#[inline]
+pub fn dot2(row: &Row, q: &[f64], v: &[f64]) -> (f64, f64) {
+    let (mut s, mut r) = (0.0, 0.0);
+    for &(k, c) in row {
+        s += c * q[k];
+        r += c * v[k];
+    }
+    (s, r)
+}
+
 impl Kinematics {
     /// The paper's half vehicle (one side in the pitch plane, MODEL.md
     /// §3.1–§3.2): coordinates `[z, θ, z_u…]`, unit `u` on axle `a(u)` with

@@ -7,7 +7,7 @@
 //! tyre force for lift-off) are rebuilt from the static values.
 
 use crate::conductor::ConductorLaw;
-use crate::kinematics::{dot, Kinematics};
+use crate::kinematics::{dot2, Kinematics};
 use crate::valve::ValveLaw;
 use crate::vehicle::{Vehicle, VehicleError};
 use crate::{G, P_ATM};
@@ -74,7 +74,7 @@ impl UnitParams {
     /// `None` if the gas volume is used up (`dv ≥ V30`).
     pub fn gas_pressure(&self, dv: f64) -> Option<f64> {
         let rem = self.v30 - dv;
-        (rem > 0.0).then(|| self.p30 * (self.v30 / rem).powf(self.kappa))
+        (rem > 0.0).then(|| self.p30 * (self.kappa * (self.v30 / rem).ln()).exp())
     }
     /// Floating-piston inertia seen as a pressure per valve-flow rate, M_fp/A_p², Pa s²/m³.
     pub fn fp_inertance(&self) -> f64 {
@@ -218,6 +218,10 @@ pub struct Model {
     coupled_inertia: bool,
     /// The algebraic conductors, by independent network.
     algebraic_networks: Vec<AlgebraicNetwork>,
+    /// Per unit, the conductors that touch it with their incidence
+    /// ([`Model::incidence`], nonzero only), in conductor order: the
+    /// right-hand side sums over these instead of every conductor.
+    unit_ports: Vec<Vec<(usize, f64)>>,
 }
 
 /// A failure of the right-hand side at a given state.
@@ -597,6 +601,22 @@ impl Model {
         };
         let coupled_inertia = units.iter().any(|u| u.fp_mass > 0.0);
         let algebraic_networks = AlgebraicNetwork::components(&conductors);
+        let unit_ports = (0..units.len())
+            .map(|u| {
+                (0..conductors.len())
+                    .filter_map(|c| {
+                        let cd: &ConductorParams = &conductors[c];
+                        if cd.from == u {
+                            Some((c, 1.0))
+                        } else if cd.to == u {
+                            Some((c, -1.0))
+                        } else {
+                            None
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
         Ok(Model {
             vehicle: vehicle.clone(),
             axles,
@@ -612,6 +632,7 @@ impl Model {
             layout,
             coupled_inertia,
             algebraic_networks,
+            unit_ports,
         })
     }
 
@@ -766,14 +787,19 @@ impl Model {
         let nq = lay.n_coords();
         let kin = &self.kinematics;
         // Kinematics and gas.
-        for u in 0..self.units.len() {
-            ws.stroke[u] = dot(&kin.stroke[u], x);
-            ws.stroke_rate[u] = dot(&kin.stroke[u], &x[nq..]);
+        let (coords, rates) = (&x[..nm], &x[nq..nq + nm]);
+        for ((row, s), r) in kin
+            .stroke
+            .iter()
+            .zip(&mut ws.stroke)
+            .zip(&mut ws.stroke_rate)
+        {
+            (*s, *r) = dot2(row, coords, rates);
         }
         for (ui, up) in self.units.iter().enumerate() {
             let mut dv = up.area * ws.stroke[ui];
-            for c in 0..self.conductors.len() {
-                dv -= self.incidence(ui, c) * x[lay.volume(c)];
+            for &(c, s) in &self.unit_ports[ui] {
+                dv -= s * x[lay.volume(c)];
             }
             ws.gas_dv[ui] = dv;
             ws.p3_abs[ui] = up
@@ -788,14 +814,14 @@ impl Model {
         for (k, &c) in lay.flow_states.iter().enumerate() {
             ws.conductor_flow[c] = x[nq + nm + k];
         }
-        for c in 0..self.conductors.len() {
+        for &c in &lay.unsteady {
             ws.unsteady_dp[c] = self.unsteady_pressure(c, x);
         }
         self.solve_algebraic_flows(ws);
         for (ui, up) in self.units.iter().enumerate() {
             let mut q = up.area * ws.stroke_rate[ui];
-            for c in 0..self.conductors.len() {
-                q -= self.incidence(ui, c) * ws.conductor_flow[c];
+            for &(c, s) in &self.unit_ports[ui] {
+                q -= s * ws.conductor_flow[c];
             }
             ws.valve_flow[ui] = q;
             // P1 without the floating-piston inertia term, which is added below.
@@ -803,15 +829,18 @@ impl Model {
         }
         // Tyres.
         for (ai, a) in self.axles.iter().enumerate() {
-            let raw = a.k_t * (zr[ai] - dot(&kin.tyre[ai], x))
-                + a.f_t0
-                + a.c_t * (zr_dot[ai] - dot(&kin.tyre[ai], &x[nq..]));
+            let (w, w_dot) = dot2(&kin.tyre[ai], coords, rates);
+            let raw = a.k_t * (zr[ai] - w) + a.f_t0 + a.c_t * (zr_dot[ai] - w_dot);
             ws.lifted_off[ai] = raw < 0.0;
             ws.tyre_force[ai] = raw.max(0.0);
         }
-        // Generalised accelerations.
+        // Generalised accelerations (and the strut forces, which P1 gives).
         if self.coupled_inertia {
             self.coupled_accelerations(x, ws)?;
+            // P1 now includes the floating pistons' inertia.
+            for (ui, up) in self.units.iter().enumerate() {
+                ws.strut_force[ui] = up.area * ws.p1[ui] + up.seal_friction(ws.stroke_rate[ui]);
+            }
         } else {
             for ui in 0..self.units.len() {
                 ws.valve_flow_rate[ui] = 0.0;
@@ -823,9 +852,6 @@ impl Model {
             for (k, &c) in lay.flow_states.iter().enumerate() {
                 ws.acc[nm + k] /= self.conductors[c].inertance;
             }
-        }
-        for (ui, up) in self.units.iter().enumerate() {
-            ws.strut_force[ui] = up.area * ws.p1[ui] + up.seal_friction(ws.stroke_rate[ui]);
         }
         // Assemble ẋ.
         dx[..nm].copy_from_slice(&x[nq..nq + nm]);
@@ -858,15 +884,18 @@ impl Model {
     fn generalised_forces(&self, x: &[f64], ws: &mut Internals) {
         let nm = self.layout.n_mech();
         let kin = &self.kinematics;
-        kin.set_gravity(&mut ws.acc[..nm]);
-        for t in 0..self.axles.len() {
-            kin.add_tyre_force(t, ws.tyre_force[t], &mut ws.acc);
+        let gen = &mut ws.acc[..nm];
+        kin.set_gravity(gen);
+        for (t, &f) in ws.tyre_force.iter().enumerate() {
+            kin.add_tyre_force(t, f, gen);
         }
-        for (u, up) in self.units.iter().enumerate() {
-            let f = up.area * ws.p1[u] + up.seal_friction(ws.stroke_rate[u]);
-            kin.add_strut_force(u, f, &mut ws.acc);
+        let unit_state = ws.p1.iter().zip(&ws.stroke_rate).zip(&mut ws.strut_force);
+        for (u, (up, ((&p1, &rate), strut))) in self.units.iter().zip(unit_state).enumerate() {
+            let f = up.area * p1 + up.seal_friction(rate);
+            *strut = f;
+            kin.add_strut_force(u, f, gen);
         }
-        kin.add_spring_forces(x, &mut ws.acc);
+        kin.add_spring_forces(x, gen);
         for (k, &c) in self.layout.flow_states.iter().enumerate() {
             let cd = &self.conductors[c];
             ws.acc[nm + k] = ws.p1[cd.from]
@@ -1121,27 +1150,45 @@ impl Model {
 
 /// Root of a strictly increasing function `g` with `g' ≥ s_min > 0`,
 /// by Newton's method inside a bracket that monotonicity gives at once:
-/// the root lies between 0 and `−g(0)/s_min`. Bisection replaces any Newton
-/// step that leaves the bracket, so it never diverges.
+/// from any point `q`, the root lies between `q` and `q − g(q)/s_min`.
+/// The bracket is taken at the guess (a warm start costs no extra
+/// evaluation), shrinks with every iterate, and bisection replaces any
+/// Newton step that leaves it, so it never diverges.
 pub fn monotone_root(
     g: impl Fn(f64) -> f64,
     dg: impl Fn(f64) -> f64,
     s_min: f64,
     guess: f64,
 ) -> f64 {
-    let g0 = g(0.0);
-    if g0 == 0.0 {
-        return 0.0;
+    let mut q = if guess.is_finite() { guess } else { 0.0 };
+    let mut gq = g(q);
+    if gq == 0.0 {
+        return q;
     }
-    let far = -g0 / s_min;
-    let (mut lo, mut hi) = if g0 < 0.0 { (0.0, far) } else { (far, 0.0) };
-    let mut q = if guess > lo && guess < hi {
-        guess
-    } else {
-        0.5 * (lo + hi)
-    };
+    let far = q - gq / s_min;
+    let (mut lo, mut hi) = if gq < 0.0 { (q, far) } else { (far, q) };
+    // The previous Newton step, for the error estimate below (0: none yet).
+    let mut last_step = 0.0;
     for _ in 0..200 {
-        let gq = g(q);
+        let mut next = q - gq / dg(q);
+        let newton = next > lo && next < hi;
+        if !newton {
+            next = 0.5 * (lo + hi);
+        }
+        let step = (next - q).abs();
+        // Two Newton steps in a row converging quadratically (δ_k ≈ M δ_{k−1}²)
+        // leave an error of about M δ_k² = δ_k³ / δ_{k−1}²: stop once that is
+        // below rounding, which saves the confirming step.
+        let quadratic = newton && step * step * step <= 1e-16 * q.abs() * last_step * last_step;
+        if quadratic
+            || step <= 1e-15 * q.abs().max(1e-300)
+            || hi - lo <= 4.0 * f64::EPSILON * hi.abs().max(lo.abs())
+        {
+            return next;
+        }
+        last_step = if newton { step } else { 0.0 };
+        q = next;
+        gq = g(q);
         if gq == 0.0 {
             return q;
         }
@@ -1150,16 +1197,6 @@ pub fn monotone_root(
         } else {
             hi = q;
         }
-        let mut next = q - gq / dg(q);
-        if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
-        }
-        if (next - q).abs() <= 1e-15 * q.abs().max(1e-300)
-            || hi - lo <= 4.0 * f64::EPSILON * hi.abs().max(lo.abs())
-        {
-            return next;
-        }
-        q = next;
     }
     q
 }

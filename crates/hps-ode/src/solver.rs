@@ -347,20 +347,21 @@ impl Work {
         let (r2, rest) = rest.split_at_mut(n);
         let (r3, rest) = rest.split_at_mut(n);
         let (r4, r5) = rest.split_at_mut(n);
-        for i in 0..n {
-            let ydiff = self.y1[i] - self.y[i];
-            let bspl = h * self.k1[i] - ydiff;
-            r1[i] = self.y[i];
-            r2[i] = ydiff;
-            r3[i] = bspl;
-            r4[i] = ydiff - h * self.k7[i] - bspl;
-            r5[i] = h
-                * (D1 * self.k1[i]
-                    + D3 * self.k3[i]
-                    + D4 * self.k4[i]
-                    + D5 * self.k5[i]
-                    + D6 * self.k6[i]
-                    + D7 * self.k7[i]);
+        let ends = self.y.iter().zip(&self.y1);
+        let slopes = (self.k1.iter().zip(&self.k3).zip(&self.k4))
+            .zip(self.k5.iter().zip(&self.k6).zip(&self.k7));
+        let rows = (r1.iter_mut().zip(r2.iter_mut()))
+            .zip(r3.iter_mut().zip(r4.iter_mut()).zip(r5.iter_mut()));
+        for (((&y, &y1), (((&k1, &k3), &k4), ((&k5, &k6), &k7))), ((c1, c2), ((c3, c4), c5))) in
+            ends.zip(slopes).zip(rows)
+        {
+            let ydiff = y1 - y;
+            let bspl = h * k1 - ydiff;
+            *c1 = y;
+            *c2 = ydiff;
+            *c3 = bspl;
+            *c4 = ydiff - h * k7 - bspl;
+            *c5 = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
         }
     }
 
@@ -402,55 +403,66 @@ fn attempt<S: OdeSystem + ?Sized>(
     settings: &Settings,
     stats: &mut Stats,
 ) -> Result<Option<f64>, IntegrationError<S::Error>> {
+    // Each stage's combination is a zip over whole slices (no bounds checks,
+    // so it vectorises), in the same operation order as the tableau reads.
     let n = w.n;
-    for i in 0..n {
-        w.ys[i] = w.y[i] + h * A21 * w.k1[i];
+    for ((ys, &y), &k1) in w.ys.iter_mut().zip(&w.y).zip(&w.k1) {
+        *ys = y + h * A21 * k1;
     }
     if !eval(system, t + C2 * h, &w.ys, &mut w.k2, stats)? {
         return Ok(None);
     }
-    for i in 0..n {
-        w.ys[i] = w.y[i] + h * (A31 * w.k1[i] + A32 * w.k2[i]);
+    for (((ys, &y), &k1), &k2) in w.ys.iter_mut().zip(&w.y).zip(&w.k1).zip(&w.k2) {
+        *ys = y + h * (A31 * k1 + A32 * k2);
     }
     if !eval(system, t + C3 * h, &w.ys, &mut w.k3, stats)? {
         return Ok(None);
     }
-    for i in 0..n {
-        w.ys[i] = w.y[i] + h * (A41 * w.k1[i] + A42 * w.k2[i] + A43 * w.k3[i]);
+    let stage = w.ys.iter_mut().zip(&w.y).zip(&w.k1).zip(&w.k2).zip(&w.k3);
+    for ((((ys, &y), &k1), &k2), &k3) in stage {
+        *ys = y + h * (A41 * k1 + A42 * k2 + A43 * k3);
     }
     if !eval(system, t + C4 * h, &w.ys, &mut w.k4, stats)? {
         return Ok(None);
     }
-    for i in 0..n {
-        w.ys[i] = w.y[i] + h * (A51 * w.k1[i] + A52 * w.k2[i] + A53 * w.k3[i] + A54 * w.k4[i]);
+    let stage =
+        w.ys.iter_mut()
+            .zip(&w.y)
+            .zip(&w.k1)
+            .zip(&w.k2)
+            .zip(&w.k3)
+            .zip(&w.k4);
+    for (((((ys, &y), &k1), &k2), &k3), &k4) in stage {
+        *ys = y + h * (A51 * k1 + A52 * k2 + A53 * k3 + A54 * k4);
     }
     if !eval(system, t + C5 * h, &w.ys, &mut w.k5, stats)? {
         return Ok(None);
     }
-    for i in 0..n {
-        w.ys[i] = w.y[i]
-            + h * (A61 * w.k1[i] + A62 * w.k2[i] + A63 * w.k3[i] + A64 * w.k4[i] + A65 * w.k5[i]);
+    let stage = (w.ys.iter_mut().zip(&w.y))
+        .zip(w.k1.iter().zip(&w.k2))
+        .zip(w.k3.iter().zip(&w.k4).zip(&w.k5));
+    for (((ys, &y), (&k1, &k2)), ((&k3, &k4), &k5)) in stage {
+        *ys = y + h * (A61 * k1 + A62 * k2 + A63 * k3 + A64 * k4 + A65 * k5);
     }
     if !eval(system, t_new, &w.ys, &mut w.k6, stats)? {
         return Ok(None);
     }
-    for i in 0..n {
-        w.y1[i] = w.y[i]
-            + h * (A71 * w.k1[i] + A73 * w.k3[i] + A74 * w.k4[i] + A75 * w.k5[i] + A76 * w.k6[i]);
+    let stage = (w.y1.iter_mut().zip(&w.y))
+        .zip(w.k1.iter().zip(&w.k3))
+        .zip(w.k4.iter().zip(&w.k5).zip(&w.k6));
+    for (((y1, &y), (&k1, &k3)), ((&k4, &k5), &k6)) in stage {
+        *y1 = y + h * (A71 * k1 + A73 * k3 + A74 * k4 + A75 * k5 + A76 * k6);
     }
     if !eval(system, t_new, &w.y1, &mut w.k7, stats)? {
         return Ok(None);
     }
     let mut sum = 0.0;
-    for i in 0..n {
-        let e = h
-            * (E1 * w.k1[i]
-                + E3 * w.k3[i]
-                + E4 * w.k4[i]
-                + E5 * w.k5[i]
-                + E6 * w.k6[i]
-                + E7 * w.k7[i]);
-        let sc = settings.atol.at(i) + settings.rtol.at(i) * w.y[i].abs().max(w.y1[i].abs());
+    let stages = (w.k1.iter().zip(&w.k3).zip(&w.k4))
+        .zip(w.k5.iter().zip(&w.k6).zip(&w.k7))
+        .zip(w.y.iter().zip(&w.y1));
+    for (i, ((((&k1, &k3), &k4), ((&k5, &k6), &k7)), (&y, &y1))) in stages.enumerate() {
+        let e = h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6 + E7 * k7);
+        let sc = settings.atol.at(i) + settings.rtol.at(i) * y.abs().max(y1.abs());
         sum += (e / sc) * (e / sc);
     }
     Ok(Some((sum / n as f64).sqrt()))

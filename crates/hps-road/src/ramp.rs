@@ -70,12 +70,15 @@ impl<R: RoadProfile> RampIn<R> {
         if x.is_nan() {
             return (f64::NAN, f64::NAN);
         }
-        let s = (x - self.start) / self.length;
-        if s <= 0.0 {
+        // Compared before dividing: outside the ramp (nearly every call)
+        // no division is needed.
+        let d = x - self.start;
+        if d <= 0.0 {
             (0.0, 0.0)
-        } else if s >= 1.0 {
+        } else if d >= self.length {
             (1.0, 0.0)
         } else {
+            let s = d / self.length;
             let (sin, cos) = (PI * s).sin_cos();
             (0.5 * (1.0 - cos), 0.5 * PI / self.length * sin)
         }

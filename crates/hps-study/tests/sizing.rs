@@ -551,19 +551,27 @@ fn two_group_measures_are_the_groups_own_measures() {
 fn a_one_group_vehicle_is_sized_as_before() {
     // The paper's truck at d = 20 mm with the default settings: the numbers
     // of the code before several groups were sized (commit 673d89e, the
-    // committed report's `paper_designs`), to the last bit.
+    // committed report's `paper_designs` then), to the accuracy of their
+    // computation since the integrator and the fixed point were sped up
+    // (2026-12-15): the static imbalance is a difference of bump peaks
+    // integrated at rtol 1e-7 (≈ 5 mN of 50 kN, 1e-7 of the fraction), the
+    // DLSC a spectral analysis at a fixed point converged to 1e-8 in R_eq.
     let m = sizing_measures(&base(), &SizingSettings::default(), &[0.02]).unwrap();
-    assert_eq!(m.static_measure, 0.0006135231222988532);
-    assert_eq!(
-        m.dlsc_percent,
-        [
-            2.264670496551285,
-            6.8129776887529605,
-            9.757592522257827,
-            10.827826440219953
-        ]
+    assert!(
+        (m.static_measure - 0.0006135231222988532).abs() < 1e-7,
+        "static {}",
+        m.static_measure
     );
-    assert_eq!(m.dynamic_percent, 7.415766786945506);
+    let then = [
+        2.264670496551285,
+        6.8129776887529605,
+        9.757592522257827,
+        10.827826440219953,
+    ];
+    for (now, then) in m.dlsc_percent.iter().zip(then) {
+        assert!(((now - then) / then).abs() < 1e-6, "DLSC {now} vs {then}");
+    }
+    assert!(((m.dynamic_percent - 7.415766786945506) / 7.415766786945506).abs() < 1e-6);
     assert!(m.groups.is_empty(), "one group: no per-group breakdown");
 
     // Limit case of the two-group truck: with the tridem's group removed,

@@ -53,13 +53,33 @@ fn stochastic_fixed_point_is_self_consistent() {
             fp.iterations,
             fp.last_relative_change
         );
-        // MODEL §3.4: "about 16 iterations".
+        // Second method: MODEL §3.4's plain relaxation ("about 16
+        // iterations") reaches the same fixed point as the Anderson-
+        // accelerated default, which needs at most 10: both stop when R_eq
+        // changes by less than 1e-8, so σ_q agrees to well within 1e-6.
+        let plain = stochastic_linearisation(
+            &m,
+            &road,
+            &StochasticSettings {
+                anderson_memory: 0,
+                ..StochasticSettings::default()
+            },
+        )
+        .unwrap();
         assert!(
-            (10..=25).contains(&fp.iterations),
-            "{}: {} iterations",
+            (10..=25).contains(&plain.iterations) && fp.iterations <= 10,
+            "{}: {} plain, {} accelerated iterations",
             design.label(),
+            plain.iterations,
             fp.iterations
         );
+        for (a, p) in fp.sigma_q_m3_per_s.iter().zip(&plain.sigma_q_m3_per_s) {
+            assert!(
+                rel(*a, *p) < 1e-6,
+                "{}: σ_q {a} accelerated vs {p} plain",
+                design.label()
+            );
+        }
         let (again, status) =
             valve_flow_sigma(&m, &road, &fp.valve, &QuadConfig::default()).unwrap();
         assert!(status.converged);

@@ -121,6 +121,7 @@ struct SimSettingsJson {
 struct StochasticJson {
     initial_stroke_velocity_m_per_s: f64,
     relaxation: f64,
+    anderson_memory: usize,
     rel_tol: f64,
     max_iterations: usize,
 }
@@ -1196,6 +1197,7 @@ pub fn build(
         stochastic_settings: StochasticJson {
             initial_stroke_velocity_m_per_s: st.initial_stroke_velocity_m_per_s,
             relaxation: st.relaxation,
+            anderson_memory: st.anderson_memory,
             rel_tol: st.rel_tol,
             max_iterations: st.max_iterations,
         },
