@@ -351,6 +351,7 @@ fn optimise(
     bounds_mm: &str,
     worst: bool,
     no_reynolds_limit: bool,
+    coherence: Option<&str>,
 ) -> PyResult<String> {
     call(py, || {
         use hps::design::{in_range, lim};
@@ -368,6 +369,9 @@ fn optimise(
         }
         let law = hps::design::ConductorLawArgs::from_names(friction, dynamics)?;
         let v = law.apply(&self::vehicle(vehicle)?);
+        let coherence = coherence
+            .map(|c| parse_flag::<hps::args::CoherenceArg>("--coherence", c))
+            .transpose()?;
         let s = optimise_cmd::settings(
             parse_flag("--class", class)?,
             parse_flag::<BandArg>("--band", band)?.0,
@@ -375,6 +379,7 @@ fn optimise(
             parse_flag::<BoundsMm>("--bounds-mm", bounds_mm)?.0,
             worst,
             !no_reynolds_limit && optimise_cmd::laminar(&v),
+            hps::args::CoherenceArg::resolve(coherence.as_ref(), &v)?,
         );
         let drivers = optimise_cmd::Drivers::from_flags(weight, pareto, schedule);
         io::json_text(&optimise_cmd::compute(&v, &s, drivers, &|_| {})?)

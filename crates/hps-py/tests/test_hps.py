@@ -139,6 +139,21 @@ def test_optimise_equals_the_cli_json(cli_json, tmp_path, vehicle, kwargs, flags
     assert (got["schedule"] is None) == ("schedule" not in kwargs)
 
 
+def test_optimise_takes_the_coherence_as_the_cli(cli_json, tmp_path, vehicle):
+    full_fix = "fixtures/saglam2016-full.json"
+    flags = ["--speeds-kmh", "80", "--bounds-mm", "15,25", "--coherence", "one"]
+    ref = cli_json("optimise", full_fix, "--json", "--out", str(tmp_path / "opt"), *flags)
+    full = hps.Vehicle.from_file(ROOT / full_fix)
+    got = full.optimise(speeds_kmh=[80], bounds_mm=(15, 25), coherence="one")
+    assert got == ref  # reference: hps optimise --coherence one --json
+    # Limit case (MODEL.md 6): on identical tracks the full vehicle's
+    # conductors are sized as the half vehicle's, to 10 um.
+    half = vehicle.optimise(speeds_kmh=[80], bounds_mm=(15, 25))
+    assert abs(got["weighted"]["x"][0] - half["weighted"]["x"][0]) <= 1e-5
+    with pytest.raises(hps.HpsError, match="coherence"):
+        vehicle.optimise(speeds_kmh=[80], coherence="isotropic")
+
+
 def test_to_control_matches_python_controls_own_frequency_response(vehicle):
     control = pytest.importorskip("control")
     ss = vehicle.linearise(conductor_diameter_mm=20)

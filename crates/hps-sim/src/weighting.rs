@@ -20,7 +20,7 @@
 //! anchor moves on (the integrator's `accepted` hook), so the states stay
 //! consistent with the integrated flow.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 
 use hps_model::Model;
 
@@ -46,8 +46,11 @@ pub(crate) struct Weighting {
     distinct: Vec<f64>,
     /// Per term, the index of its rate in `distinct`.
     rate_index: Vec<usize>,
-    /// Scratch: `phi12` of each distinct rate at the current `τ`.
+    /// Scratch: `phi12` of each distinct rate at `phi_tau` (the last `τ`
+    /// asked for: Dormand–Prince evaluates its last two stages at the same
+    /// time, so every step would compute the same factors twice).
     phi: RefCell<Vec<(f64, f64, f64)>>,
+    phi_tau: Cell<f64>,
 }
 
 /// `e^{−z}`, `φ1(z) = (1 − e^{−z}) / z` and `φ2(z) = (z − 1 + e^{−z}) / z²`,
@@ -103,6 +106,7 @@ impl Weighting {
             q0: vec![0.0; nc],
             qd0: vec![0.0; nc],
             phi: RefCell::new(vec![(0.0, 0.0, 0.0); distinct.len()]),
+            phi_tau: Cell::new(f64::NAN),
             distinct,
             rate_index,
         }
@@ -121,8 +125,11 @@ impl Weighting {
             return;
         }
         let mut phi = self.phi.borrow_mut();
-        for (p, &b) in phi.iter_mut().zip(&self.distinct) {
-            *p = phi12(b * tau);
+        if self.phi_tau.get().to_bits() != tau.to_bits() {
+            for (p, &b) in phi.iter_mut().zip(&self.distinct) {
+                *p = phi12(b * tau);
+            }
+            self.phi_tau.set(tau);
         }
         for (c, &k) in self.flow_index.iter().enumerate() {
             let (q0, qd0) = (self.q0[c], self.qd0[c]);

@@ -71,10 +71,12 @@ pub fn settings(
     bounds_mm: [f64; 2],
     worst: bool,
     reynolds: bool,
+    coherence: Option<hps_road::Coherence>,
 ) -> SizingSettings {
     let [lo, hi] = bounds_mm;
     let mut s = SizingSettings {
         road_class: class,
+        coherence,
         band,
         speeds_kmh: speeds_kmh.to_vec(),
         dynamic_measure: if worst {
@@ -395,17 +397,15 @@ pub fn compute(
 
 pub fn run(a: Args) -> Result<()> {
     let vehicle = a.law.apply(&io::read_vehicle(&a.vehicle)?);
-    let s = SizingSettings {
-        coherence: crate::args::CoherenceArg::resolve(a.coherence.as_ref(), &vehicle)?,
-        ..settings(
-            a.class,
-            a.band_cycles_per_m.0,
-            &a.speeds_kmh.0,
-            a.bounds_mm.0,
-            a.worst,
-            !a.no_reynolds_limit && laminar(&vehicle),
-        )
-    };
+    let s = settings(
+        a.class,
+        a.band_cycles_per_m.0,
+        &a.speeds_kmh.0,
+        a.bounds_mm.0,
+        a.worst,
+        !a.no_reynolds_limit && laminar(&vehicle),
+        crate::args::CoherenceArg::resolve(a.coherence.as_ref(), &vehicle)?,
+    );
     let drivers = Drivers::from_flags(a.weight, a.pareto, a.schedule);
     // Progress on stderr when it is a terminal.
     let bar = crate::progress::Bar::new(drivers.solves(&s), 1);

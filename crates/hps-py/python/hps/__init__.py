@@ -381,6 +381,7 @@ class Vehicle:
         no_reynolds_limit: bool = False,
         conductor_friction: Optional[str] = None,
         conductor_dynamics: Optional[str] = None,
+        coherence: Optional[str] = None,
     ) -> Dict[str, Any]:
         """``hps optimise --json`` as a Python object: conductor sizing on
         clarabel. ``weight`` (0-1) gives the weighted optimum, ``pareto``
@@ -391,8 +392,10 @@ class Vehicle:
         and ``bounds_mm`` (the diameter's search interval, mm) are the CLI's
         flags; ``worst`` minimises the worst DLSC over the speeds instead of
         the mean; ``no_reynolds_limit`` drops the bump's Re <= 2300
-        constraint. Keys: ``tool``, ``weighted``, ``front``, ``schedule``
-        (``None`` when not asked for)."""
+        constraint; ``coherence`` (a full-layout vehicle) is ``--coherence``:
+        ``"isotropic"`` (the default), ``"one"`` or a coherence CSV's path.
+        Keys: ``tool``, ``weighted``, ``front``, ``schedule`` (``None`` when
+        not asked for)."""
         return json.loads(
             _hps.optimise(
                 self._json,
@@ -407,6 +410,7 @@ class Vehicle:
                 _join(bounds_mm),
                 bool(worst),
                 bool(no_reynolds_limit),
+                coherence,
             )
         )
 

@@ -137,6 +137,7 @@ class Vehicle:
         no_reynolds_limit: bool = ...,
         conductor_friction: Optional[str] = ...,
         conductor_dynamics: Optional[str] = ...,
+        coherence: Optional[str] = ...,
     ) -> Dict[str, Any]: ...
 
 def state_space_frf(
