@@ -202,6 +202,19 @@ pub struct FrfEvaluator {
     ports: Option<ClosedPorts>,
 }
 
+/// Which frequencies an evaluator is checked at: its own choice, a given
+/// grid's, or an automatic grid built from its eigenvalues.
+#[derive(Clone, Copy)]
+enum GridSpec<'a> {
+    None,
+    Given(&'a FrequencyGrid),
+    Auto {
+        from_hz: f64,
+        to_hz: f64,
+        points: usize,
+    },
+}
+
 impl FrfEvaluator {
     /// Prepares `model` with the default [`FrfOptions`], checking the chosen
     /// method at the damped frequencies of its least damped poles and at the
@@ -212,7 +225,7 @@ impl FrfEvaluator {
 
     /// Like [`FrfEvaluator::new`] with explicit options.
     pub fn with_options(model: &StateSpace, options: &FrfOptions) -> Result<Self, FrfError> {
-        Self::build(model, options, None)
+        Self::build(model, options, GridSpec::None).map(|(ev, _)| ev)
     }
 
     /// Prepares `model` for a sweep over `grid`: the checks are at the grid's
@@ -222,7 +235,27 @@ impl FrfEvaluator {
         grid: &FrequencyGrid,
         options: &FrfOptions,
     ) -> Result<Self, FrfError> {
-        Self::build(model, options, Some(grid))
+        Self::build(model, options, GridSpec::Given(grid)).map(|(ev, _)| ev)
+    }
+
+    /// [`FrequencyGrid::auto`] and [`FrfEvaluator::for_grid`] on it in one:
+    /// the grid refined at the eigenvalues of the evaluator's own
+    /// eigendecomposition, so that `A`'s eigenvalues are computed once (at
+    /// n = 1000 they cost as much as the rest of the setup).
+    pub fn for_auto_grid(
+        model: &StateSpace,
+        from_hz: f64,
+        to_hz: f64,
+        points: usize,
+        options: &FrfOptions,
+    ) -> Result<(Self, FrequencyGrid), FrfError> {
+        let spec = GridSpec::Auto {
+            from_hz,
+            to_hz,
+            points,
+        };
+        let (ev, grid) = Self::build(model, options, spec)?;
+        Ok((ev, grid.expect("an automatic grid is returned")))
     }
 
     /// Prepares `model` (the rational, augmented model: ports included) and
@@ -258,7 +291,8 @@ impl FrfEvaluator {
     ) -> Result<Self, FrfError> {
         // The indices first: a bad closure fails before any O(n³) work.
         let ports = ClosedPorts::new(closure.clone(), model.n_inputs(), model.n_outputs())?;
-        let mut ev = Self::build(model, options, grid)?;
+        let spec = grid.map_or(GridSpec::None, GridSpec::Given);
+        let (mut ev, _) = Self::build(model, options, spec)?;
         if ports.len() == 0 {
             return Ok(ev);
         }
@@ -289,12 +323,22 @@ impl FrfEvaluator {
         Ok(ev)
     }
 
+    /// The evaluator, and the grid when `grid` asks for an automatic one.
     fn build(
         model: &StateSpace,
         options: &FrfOptions,
-        grid: Option<&FrequencyGrid>,
-    ) -> Result<Self, FrfError> {
+        grid: GridSpec<'_>,
+    ) -> Result<(Self, Option<FrequencyGrid>), FrfError> {
         options.validate()?;
+        // A bad grid request fails before any O(n³) work.
+        let log_grid = match grid {
+            GridSpec::Auto {
+                from_hz,
+                to_hz,
+                points,
+            } => Some(FrequencyGrid::log_hz(from_hz, to_hz, points)?),
+            _ => None,
+        };
         let (p, m) = (model.n_outputs(), model.n_inputs());
         let row_major = |x: &Mat<f64>| {
             (0..p)
@@ -308,6 +352,15 @@ impl FrfEvaluator {
         // The eigendecomposition is needed for the modal method, and the
         // eigenvalues for choosing the check frequencies in any case.
         let mut eig = None;
+        let auto = log_grid.is_some();
+        let eigenvalues = || -> Result<Vec<c64>, FrfError> {
+            match model.a().eigenvalues() {
+                Ok(p) => Ok(p),
+                // An automatic grid needs them (as FrequencyGrid::auto).
+                Err(_) if auto => Err(FrfError::Eigenvalues),
+                Err(_) => Ok(Vec::new()),
+            }
+        };
         let poles: Vec<c64> = if n == 0 {
             Vec::new()
         } else if options.first_method == FrfMethod::Modal {
@@ -319,11 +372,23 @@ impl FrfEvaluator {
                 }
                 Err(_) => {
                     rejected.push((FrfMethod::Modal, Rejection::EigenFailed));
-                    model.a().eigenvalues().unwrap_or_default()
+                    eigenvalues()?
                 }
             }
         } else {
-            model.a().eigenvalues().unwrap_or_default()
+            eigenvalues()?
+        };
+        let auto_grid = log_grid.map(|g| {
+            if n == 0 {
+                g
+            } else {
+                g.refined_near_poles(&poles)
+            }
+        });
+        let grid = match grid {
+            GridSpec::Given(g) => Some(g),
+            GridSpec::Auto { .. } => auto_grid.as_ref(),
+            GridSpec::None => None,
         };
         let checks = check_frequencies(&poles, grid, options.pole_checks);
         let dense = DenseKernel::new(model);
@@ -431,7 +496,7 @@ impl FrfEvaluator {
                     closed_ports: 0,
                     port_loop_condition: 0.0,
                 };
-                return Ok(ev);
+                return Ok((ev, auto_grid));
             }
             let mut max_rel_error = 0.0_f64;
             let mut failed = None;
@@ -460,7 +525,7 @@ impl FrfEvaluator {
                     closed_ports: 0,
                     port_loop_condition: 0.0,
                 };
-                return Ok(ev);
+                return Ok((ev, auto_grid));
             };
             rejected.push((candidate, reason));
             method = candidate.fallback();

@@ -49,6 +49,34 @@ fn modal_path_matches_dense_solve_for_lightly_damped_chain() {
 }
 
 #[test]
+fn the_evaluators_own_auto_grid_is_the_auto_grid() {
+    // Second method: FrequencyGrid::auto (A's eigenvalues alone) and then
+    // FrfEvaluator::for_grid give the grid and the response that
+    // for_auto_grid gives from its one eigendecomposition, bit for bit;
+    // the response also agrees with the dense solve (1e-10).
+    let model = mass_chain(5, 0.02);
+    let grid = FrequencyGrid::auto(&model, 0.1, 30.0, 200).unwrap();
+    let options = FrfOptions::default();
+    let (ev, own) = FrfEvaluator::for_auto_grid(&model, 0.1, 30.0, 200, &options).unwrap();
+    assert_eq!(own.omega(), grid.omega());
+    let (a, b) = (
+        ev.sweep(&own).unwrap(),
+        FrfEvaluator::for_grid(&model, &grid, &options)
+            .unwrap()
+            .sweep(&grid)
+            .unwrap(),
+    );
+    for o in 0..a.outputs().len() {
+        for i in 0..a.inputs().len() {
+            assert_eq!(a.get(o, i), b.get(o, i));
+        }
+    }
+    check_against_dense(&model, &a, 1e-10);
+    // A bad grid request is an error before any O(n³) work.
+    assert!(FrfEvaluator::for_auto_grid(&model, 10.0, 1.0, 200, &options).is_err());
+}
+
+#[test]
 fn hessenberg_method_matches_dense_solve() {
     // Reference: dense complex LU at every point, 1e-10, with the Hessenberg
     // method asked for first (a system where both methods are accurate).

@@ -288,7 +288,7 @@ pub fn csv_table(f: &DesignFrf) -> Result<Table> {
 }
 
 /// The FRF of a state space given as a file: the grid refined at the
-/// eigenvalues of its `A` ([`FrequencyGrid::auto`]), the evaluator chosen
+/// eigenvalues of its `A` ([`FrfEvaluator::for_auto_grid`]), the evaluator chosen
 /// and verified for that grid (modal fast path, Hessenberg, dense LU), as
 /// for a vehicle's design.
 pub fn compute_state_space(
@@ -298,8 +298,10 @@ pub fn compute_state_space(
     to_hz: f64,
     points: usize,
 ) -> Result<DesignFrf> {
-    let grid = FrequencyGrid::auto(ss, from_hz, to_hz, points)?;
-    let response = sweep_state_space(ss, &grid)
+    // The grid from the evaluator's own eigendecomposition (one O(n³)
+    // eigenvalue computation, not one for the grid and one for the kernel).
+    let response = FrfEvaluator::for_auto_grid(ss, from_hz, to_hz, points, &FrfOptions::default())
+        .and_then(|(ev, grid)| ev.sweep(&grid))
         .map_err(|e| anyhow::anyhow!("frequency response of {label}: {e}"))?;
     Ok(DesignFrf {
         design: None,
