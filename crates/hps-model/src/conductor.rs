@@ -264,9 +264,12 @@ impl ConductorLaw {
         }
     }
 
-    /// A lower bound of the secant `Δp_qs(q) / q` over all flows, Pa s/m³
-    /// (it brackets the flow solve: the root lies within `|g(0)| / s_min`).
-    pub fn min_secant(&self) -> f64 {
+    /// A lower bound of the slope `dΔp_qs/dq` over all flows (hence also of
+    /// the secant `Δp_qs(q) / q`), Pa s/m³: `R_c`, since Churchill's factor
+    /// and the minor losses only add to the laminar drop, and more steeply
+    /// as the flow grows. It brackets the flow solve from any point
+    /// ([`crate::model::monotone_root`]).
+    pub fn min_slope(&self) -> f64 {
         self.r_c
     }
 

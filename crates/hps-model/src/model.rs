@@ -1010,7 +1010,7 @@ impl Model {
             law.pressure_drop(q) - (pi + vi.pressure_drop(ai - q)) + (pj + vj.pressure_drop(aj + q))
         };
         let dg = |q: f64| law.slope(q) + vi.slope(ai - q) + vj.slope(aj + q);
-        let s_min = law.min_secant() + vi.min_slope() + vj.min_slope();
+        let s_min = law.min_slope() + vi.min_slope() + vj.min_slope();
         ws.conductor_flow[c] = monotone_root(g, dg, s_min, ws.guess[c]);
         ws.guess[c] = ws.conductor_flow[c];
     }
@@ -1148,12 +1148,15 @@ impl Model {
     }
 }
 
-/// Root of a strictly increasing function `g` with `g' ≥ s_min > 0`,
-/// by Newton's method inside a bracket that monotonicity gives at once:
+/// Root of a strictly increasing function `g` with `g' ≥ s_min > 0`
+/// everywhere (a lower bound of the slope, not only of the secant through
+/// 0), by Newton's method inside a bracket that monotonicity gives at once:
 /// from any point `q`, the root lies between `q` and `q − g(q)/s_min`.
 /// The bracket is taken at the guess (a warm start costs no extra
 /// evaluation), shrinks with every iterate, and bisection replaces any
-/// Newton step that leaves it, so it never diverges.
+/// Newton step that leaves it, so it never diverges. It stops when a Newton
+/// step changes `q` by at most 1e-15 of it (the root to rounding) or the
+/// bracket has closed to a few ulps.
 pub fn monotone_root(
     g: impl Fn(f64) -> f64,
     dg: impl Fn(f64) -> f64,
@@ -1167,26 +1170,21 @@ pub fn monotone_root(
     }
     let far = q - gq / s_min;
     let (mut lo, mut hi) = if gq < 0.0 { (q, far) } else { (far, q) };
-    // The previous Newton step, for the error estimate below (0: none yet).
-    let mut last_step = 0.0;
     for _ in 0..200 {
         let mut next = q - gq / dg(q);
-        let newton = next > lo && next < hi;
-        if !newton {
+        if !(next > lo && next < hi) {
+            // A step onto an end of the bracket (an affine g lands on `far`,
+            // its root) is the root if g vanishes there; else bisect.
+            if (next == lo || next == hi) && g(next) == 0.0 {
+                return next;
+            }
             next = 0.5 * (lo + hi);
         }
-        let step = (next - q).abs();
-        // Two Newton steps in a row converging quadratically (δ_k ≈ M δ_{k−1}²)
-        // leave an error of about M δ_k² = δ_k³ / δ_{k−1}²: stop once that is
-        // below rounding, which saves the confirming step.
-        let quadratic = newton && step * step * step <= 1e-16 * q.abs() * last_step * last_step;
-        if quadratic
-            || step <= 1e-15 * q.abs().max(1e-300)
+        if (next - q).abs() <= 1e-15 * q.abs().max(1e-300)
             || hi - lo <= 4.0 * f64::EPSILON * hi.abs().max(lo.abs())
         {
             return next;
         }
-        last_step = if newton { step } else { 0.0 };
         q = next;
         gq = g(q);
         if gq == 0.0 {

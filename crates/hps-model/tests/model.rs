@@ -123,6 +123,86 @@ fn monotone_root_solves_the_valve_equation_without_dividing_by_sqrt() {
     }
 }
 
+#[test]
+fn monotone_root_from_a_warm_start_finds_the_root_to_rounding() {
+    use std::cell::Cell;
+    // The algebraic conductor's residual: a laminar line between two valves
+    // whose flows `ai − q` and `aj + q` change sign near the root (the kinks
+    // of g'' that a quadratic-convergence shortcut misjudged by 1e-11; the
+    // first case is a reviewer's reproducer). References: the residual is
+    // at the rounding level of its terms (backward error 16 ε), and 300
+    // bisections of the same g agree to 1e-13 (forward error; the rounding
+    // zone of g is about 2e-14 of q wide).
+    let cases = (0..400).map(|i| {
+        let t = i as f64 / 400.0;
+        (
+            8.33e8,
+            5.07e5,
+            3.89e11,
+            -3.5e-3 + 7e-3 * t,
+            2e-3 * (5.0 * t).sin(),
+            -8e6 + 1.6e7 * ((7.0 * t).sin() * 0.5 + 0.5),
+        )
+    });
+    let reviewer = (
+        833175989.2459813,
+        506982.0475077305,
+        389404078213.52734,
+        -0.0035221402954768027,
+        -1.066723992307145e-05,
+        -7825227.250226973,
+    );
+    for (rc, r, k, ai, aj, p) in std::iter::once(reviewer).chain(cases) {
+        let vp = |x: f64| r * x + k * x * x.abs();
+        let vs = |x: f64| r + 2.0 * k * x.abs();
+        let g = |q: f64| rc * q - (p + vp(ai - q)) + vp(aj + q);
+        let dg = |q: f64| rc + vs(ai - q) + vs(aj + q);
+        let (mut lo, mut hi) = (-1.0, 1.0);
+        for _ in 0..300 {
+            let mid = 0.5 * (lo + hi);
+            if g(mid) < 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        let exact = 0.5 * (lo + hi);
+        for guess in [
+            0.0,
+            exact * 1.3,
+            exact - 1e-4,
+            -exact,
+            -9.735792654829399e-05,
+        ] {
+            let q = monotone_root(g, dg, rc + 2.0 * r, guess);
+            let size = (rc * q).abs() + p.abs() + vp(ai - q).abs() + vp(aj + q).abs();
+            assert!(
+                g(q).abs() <= 16.0 * f64::EPSILON * size,
+                "residual {} of {size} at q = {q} (guess {guess})",
+                g(q)
+            );
+            assert!(
+                (q - exact).abs() <= 1e-13 * exact.abs(),
+                "{q} vs {exact} (guess {guess})"
+            );
+        }
+    }
+    // An affine g with its root at 0, from a warm start: the Newton step
+    // lands on the bracket's end, which is the root (2 evaluations, not 200).
+    let n = Cell::new(0);
+    let q = monotone_root(
+        |q| {
+            n.set(n.get() + 1);
+            2.0 * q
+        },
+        |_| 2.0,
+        2.0,
+        1e-3,
+    );
+    assert_eq!(q, 0.0);
+    assert!(n.get() <= 3, "{} evaluations", n.get());
+}
+
 fn expect_value_error(text: &str, field: &str) {
     match Vehicle::from_json_str(text) {
         Err(VehicleError::Value { field: f, .. }) => assert_eq!(f, field),

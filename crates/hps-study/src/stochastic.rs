@@ -151,8 +151,10 @@ pub struct StochasticLinearisation {
 /// history it is the plain relaxed step, so memory 0 reproduces MODEL.md
 /// §3.4 exactly. A combination with a non-positive or non-finite σ, or
 /// weights that are not finite, is replaced by the plain step and the
-/// history is dropped, so the method is never worse than relaxation for
-/// more than one step.
+/// history restarts from the current iterate, so the method is never worse
+/// than relaxation for more than one step. The least-squares weights are
+/// regularised (a ridge of 1e-10 of the differences' norm), so dependent
+/// differences cannot make them blow up.
 struct Anderson {
     memory: usize,
     scale: Vec<f64>,
@@ -202,9 +204,23 @@ impl Anderson {
         let dx = faer::Mat::<f64>::from_fn(n, m, |i, j| self.x[j + 1][i] - self.x[j][i]);
         let df = faer::Mat::<f64>::from_fn(n, m, |i, j| self.f[j + 1][i] - self.f[j][i]);
         let (xk, fk) = (&self.x[m], &self.f[m]);
-        let rhs = faer::Mat::<f64>::from_fn(n, 1, |i, _| fk[i]);
+        // min ‖f_k − ΔF γ‖² + λ ‖γ‖², λ = (1e-10 ‖ΔF‖)²: the Tikhonov rows
+        // keep γ bounded when differences are (nearly) dependent, e.g. the
+        // equal σ of a symmetric vehicle's left and right units, and change
+        // a well-conditioned γ by about 1e-20 of itself.
+        let ridge = 1e-10 * df.norm_l2();
+        let a = faer::Mat::<f64>::from_fn(n + m, m, |i, j| {
+            if i < n {
+                df[(i, j)]
+            } else if i - n == j {
+                ridge
+            } else {
+                0.0
+            }
+        });
+        let rhs = faer::Mat::<f64>::from_fn(n + m, 1, |i, _| if i < n { fk[i] } else { 0.0 });
         use faer::linalg::solvers::SolveLstsq;
-        let gamma = df.col_piv_qr().solve_lstsq(&rhs);
+        let gamma = a.col_piv_qr().solve_lstsq(&rhs);
         let accelerated: Vec<f64> = (0..n)
             .map(|i| {
                 let mut v = xk[i] + alpha * fk[i];
@@ -217,8 +233,12 @@ impl Anderson {
         if accelerated.iter().all(|v| v.is_finite() && *v > 0.0) {
             accelerated
         } else {
+            // Restart the history from the current pair.
+            let (x, f) = (self.x.pop_back(), self.f.pop_back());
             self.x.clear();
             self.f.clear();
+            self.x.extend(x);
+            self.f.extend(f);
             relaxed
         }
     }
