@@ -110,6 +110,19 @@ pub struct ConductorParams {
     pub law: ConductorLaw,
 }
 
+impl ConductorParams {
+    /// Incidence on unit `u`: +1 if the conductor leaves it, −1 if it enters, else 0.
+    pub fn incidence(&self, u: usize) -> f64 {
+        if self.from == u {
+            1.0
+        } else if self.to == u {
+            -1.0
+        } else {
+            0.0
+        }
+    }
+}
+
 /// Where each quantity sits in the state vector (MODEL.md §3.6, §3.5a):
 /// `[z, θ, z_u(n), V_c(n_c), ż, θ̇, ż_u(n), q_c(flow-state conductors),
 ///   y(unsteady conductors × weighting terms)]`.
@@ -603,17 +616,9 @@ impl Model {
         let algebraic_networks = AlgebraicNetwork::components(&conductors);
         let unit_ports = (0..units.len())
             .map(|u| {
-                (0..conductors.len())
-                    .filter_map(|c| {
-                        let cd: &ConductorParams = &conductors[c];
-                        if cd.from == u {
-                            Some((c, 1.0))
-                        } else if cd.to == u {
-                            Some((c, -1.0))
-                        } else {
-                            None
-                        }
-                    })
+                (conductors.iter().enumerate())
+                    .map(|(c, cd)| (c, cd.incidence(u)))
+                    .filter(|&(_, s)| s != 0.0)
                     .collect()
             })
             .collect();
@@ -715,14 +720,7 @@ impl Model {
 
     /// Incidence `s_uc`: +1 if conductor `c` leaves unit `u`, −1 if it enters.
     pub fn incidence(&self, u: usize, c: usize) -> f64 {
-        let cd = &self.conductors[c];
-        if cd.from == u {
-            1.0
-        } else if cd.to == u {
-            -1.0
-        } else {
-            0.0
-        }
+        self.conductors[c].incidence(u)
     }
 
     /// Reynolds number of a conductor flow `q` (m³/s), dimensionless.

@@ -80,6 +80,18 @@ fn f64_bytes<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyBytes> {
 }
 
 /// Validates vehicle JSON; returns it in hps's canonical form.
+/// `--coherence` given as text (`None`: not given), resolved for vehicle `v`
+/// as the CLI resolves the flag.
+fn coherence_flag(
+    text: Option<&str>,
+    v: &hps_model::Vehicle,
+) -> anyhow::Result<Option<hps_road::Coherence>> {
+    let arg = text
+        .map(|c| parse_flag::<hps::args::CoherenceArg>("--coherence", c))
+        .transpose()?;
+    hps::args::CoherenceArg::resolve(arg.as_ref(), v)
+}
+
 #[pyfunction]
 fn vehicle_from_json(py: Python<'_>, text: &str) -> PyResult<String> {
     call(py, || Ok(vehicle(text)?.to_json_string()))
@@ -273,10 +285,7 @@ fn simulate_road<'py>(
             length: distance_m,
             seed,
         };
-        let coherence = coherence
-            .map(|c| parse_flag::<hps::args::CoherenceArg>("--coherence", c))
-            .transpose()?;
-        let coherence = hps::args::CoherenceArg::resolve(coherence.as_ref(), &model.vehicle)?;
+        let coherence = coherence_flag(coherence, &model.vehicle)?;
         simulate_cmd::road_inputs(model, &spec, speed_kmh, coherence.as_ref())
     })
 }
@@ -312,9 +321,6 @@ fn table3(
 ) -> PyResult<String> {
     call(py, || {
         let v = designed(vehicle, &design)?;
-        let coherence = coherence
-            .map(|c| parse_flag::<hps::args::CoherenceArg>("--coherence", c))
-            .transpose()?;
         let settings = tables_cmd::table3_settings(
             parse_flag("--class", class)?,
             parse_flag::<BandArg>("--band", band)?.0,
@@ -322,7 +328,7 @@ fn table3(
             seed,
             distance_m,
             spectral_only,
-            hps::args::CoherenceArg::resolve(coherence.as_ref(), &v)?,
+            coherence_flag(coherence, &v)?,
         )?;
         let t = hps_study::table3(
             &v,
@@ -369,9 +375,6 @@ fn optimise(
         }
         let law = hps::design::ConductorLawArgs::from_names(friction, dynamics)?;
         let v = law.apply(&self::vehicle(vehicle)?);
-        let coherence = coherence
-            .map(|c| parse_flag::<hps::args::CoherenceArg>("--coherence", c))
-            .transpose()?;
         let s = optimise_cmd::settings(
             parse_flag("--class", class)?,
             parse_flag::<BandArg>("--band", band)?.0,
@@ -379,7 +382,7 @@ fn optimise(
             parse_flag::<BoundsMm>("--bounds-mm", bounds_mm)?.0,
             worst,
             !no_reynolds_limit && optimise_cmd::laminar(&v),
-            hps::args::CoherenceArg::resolve(coherence.as_ref(), &v)?,
+            coherence_flag(coherence, &v)?,
         );
         let drivers = optimise_cmd::Drivers::from_flags(weight, pareto, schedule);
         io::json_text(&optimise_cmd::compute(&v, &s, drivers, &|_| {})?)

@@ -52,7 +52,7 @@ pub struct StochasticSettings {
     /// Anderson acceleration: how many previous iterates the next one is
     /// extrapolated from [3]; 0 is MODEL.md §3.4's plain relaxation. Both
     /// converge to the same fixed point (within `rel_tol`); the
-    /// accelerated one in about 7 iterations instead of 16.
+    /// accelerated one in about 8 iterations instead of 16.
     pub anderson_memory: usize,
     /// Quadrature of the flow variances (abscissa in Hz) [rel_tol 1e-10, so
     /// that its error stays well below the fixed point's tolerance].
@@ -190,7 +190,7 @@ impl Anderson {
             .collect();
         self.x.push_back(x);
         self.f.push_back(f);
-        // At most n differences: the least-squares problem stays overdetermined.
+        // At most n differences: more than n cannot be independent.
         if self.x.len() > self.memory.min(sigma.len()) + 1 {
             self.x.pop_front();
             self.f.pop_front();
