@@ -4,7 +4,8 @@
 //!
 //! Measurements (criterion, 10 samples each):
 //! - `setup/n…`: building the evaluator (eigendecomposition, condition
-//!   estimate, dense checks) for a random stable system, 3 inputs, 3 outputs;
+//!   estimate, backward-error checks) for a random stable system, 3 inputs,
+//!   3 outputs; `eigen_only/n…`: faer's eigendecomposition of its A alone;
 //! - `eval/n…/f…`: sweeping 1 000 or 10 000 frequencies with a built evaluator;
 //! - `naive/n…`: the dense LU per frequency on a subsample (its cost per
 //!   frequency does not depend on the grid), reported per frequency;
@@ -58,6 +59,10 @@ fn random_systems(c: &mut Criterion) {
 
         g.bench_function(BenchmarkId::new("setup", n), |b| {
             b.iter(|| FrfEvaluator::for_grid(&model, &grid_1k, &FrfOptions::default()).unwrap())
+        });
+        // What the setup costs beyond faer's eigendecomposition of A alone.
+        g.bench_function(BenchmarkId::new("eigen_only", n), |b| {
+            b.iter(|| model.a().eigen().unwrap())
         });
         let ev = FrfEvaluator::for_grid(&model, &grid_1k, &FrfOptions::default()).unwrap();
         assert_eq!(ev.method(), FrfMethod::Modal);

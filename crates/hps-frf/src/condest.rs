@@ -21,6 +21,20 @@ pub(crate) fn norm1_real(m: &Mat<f64>) -> f64 {
 /// A lower bound of `‖M⁻¹‖₁`, usually within a factor of 3, from the LU
 /// factors of the `n × n` matrix `M`. Non-finite if `M` is singular.
 pub(crate) fn inverse_norm1_estimate(lu: &PartialPivLu<c64>, n: usize) -> f64 {
+    inverse_norm1_estimate_by(
+        n,
+        |x: &mut Mat<c64>| lu.solve_in_place(x),
+        |z: &mut Mat<c64>| lu.solve_adjoint_in_place(z),
+    )
+}
+
+/// [`inverse_norm1_estimate`] for an `M` given by its solves: `solve`
+/// overwrites an n × 1 `x` with `M⁻¹ x`, `solve_adjoint` with `M⁻ᴴ x`.
+pub(crate) fn inverse_norm1_estimate_by(
+    n: usize,
+    solve: impl Fn(&mut Mat<c64>),
+    solve_adjoint: impl Fn(&mut Mat<c64>),
+) -> f64 {
     if n == 0 {
         return 0.0;
     }
@@ -42,15 +56,15 @@ pub(crate) fn inverse_norm1_estimate(lu: &PartialPivLu<c64>, n: usize) -> f64 {
     };
 
     let mut x = Mat::from_fn(n, 1, |_, _| c64::new(1.0 / n as f64, 0.0));
-    lu.solve_in_place(&mut x);
+    solve(&mut x);
     let mut est = col_norm1(&x);
     if n > 1 && est.is_finite() {
         let mut z = sign(&x);
-        lu.solve_adjoint_in_place(&mut z);
+        solve_adjoint(&mut z);
         let mut j = argmax(&z);
         for _ in 0..4 {
             let mut x = Mat::from_fn(n, 1, |i, _| c64::new(if i == j { 1.0 } else { 0.0 }, 0.0));
-            lu.solve_in_place(&mut x);
+            solve(&mut x);
             let new = col_norm1(&x);
             if new.is_nan() || new <= est {
                 est = est.max(new);
@@ -58,7 +72,7 @@ pub(crate) fn inverse_norm1_estimate(lu: &PartialPivLu<c64>, n: usize) -> f64 {
             }
             est = new;
             let mut z = sign(&x);
-            lu.solve_adjoint_in_place(&mut z);
+            solve_adjoint(&mut z);
             let j_new = argmax(&z);
             if z[(j_new, 0)].norm() <= z[(j, 0)].norm() {
                 break;
@@ -71,7 +85,7 @@ pub(crate) fn inverse_norm1_estimate(lu: &PartialPivLu<c64>, n: usize) -> f64 {
             let s = if i % 2 == 0 { 1.0 } else { -1.0 };
             c64::new(s * (1.0 + i as f64 / (n - 1) as f64), 0.0)
         });
-        lu.solve_in_place(&mut x);
+        solve(&mut x);
         est = est.max(2.0 * col_norm1(&x) / (3.0 * n as f64));
     }
     if est.is_finite() {

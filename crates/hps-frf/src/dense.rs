@@ -1,12 +1,10 @@
 //! The reference method: a dense complex LU of `jωI − A` per frequency
-//! (faer, partial pivoting), O(n³) each. Used for single evaluations, for
-//! verifying the fast methods and as the last fallback.
+//! (faer, partial pivoting), O(n³) each, backward stable. Used for single
+//! evaluations and as the last fallback.
 
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{c64, Mat};
 use hps_lti::StateSpace;
-
-use crate::condest::inverse_norm1_estimate;
 
 /// `A`, `B` and `C` of a model, with `B` and `C` already complex.
 #[derive(Clone, Debug)]
@@ -43,26 +41,6 @@ impl DenseKernel {
     pub(crate) fn solve(&self, omega: f64) -> Option<Mat<c64>> {
         let x = self.factor(omega).solve(&self.b);
         all_finite(&x).then_some(x)
-    }
-
-    /// [`DenseKernel::solve`] and the 1-norm condition estimate of `jωI − A`,
-    /// which bounds how accurate `X` itself is (about `κ ε` relative).
-    pub(crate) fn solve_with_condition(&self, omega: f64) -> Option<(Mat<c64>, f64)> {
-        let lu = self.factor(omega);
-        let x = lu.solve(&self.b);
-        if !all_finite(&x) {
-            return None;
-        }
-        let n = self.a.nrows();
-        let a = &self.a;
-        let m_norm1 = (0..n)
-            .map(|j| {
-                (0..n)
-                    .map(|i| c64::new(-a[(i, j)], if i == j { omega } else { 0.0 }).norm())
-                    .sum::<f64>()
-            })
-            .fold(0.0, f64::max);
-        Some((x, m_norm1 * inverse_norm1_estimate(&lu, n)))
     }
 
     /// `C X` for a solution `X` of [`DenseKernel::solve`], into `out`

@@ -1,6 +1,7 @@
 //! The reusable frequency-response evaluator: picks the cheapest method that
 //! is accurate for the model (modal, then Hessenberg, then dense LU), verifies
-//! it against a dense complex LU solve, and evaluates
+//! it by its backward error in the original `A` and `B` (see
+//! [`crate::backward`]), and evaluates
 //! `G(jω) = C (jωI − A)⁻¹ B + D + jωE` at any frequency, optionally with
 //! ports closed by frequency-dependent impedances (see [`crate::ports`]).
 
@@ -9,18 +10,14 @@ use std::fmt;
 use faer::{c64, Mat};
 use hps_lti::{Signal, StateSpace};
 
+use crate::backward::BackwardCheck;
 use crate::dense::DenseKernel;
 use crate::error::FrfError;
 use crate::grid::FrequencyGrid;
 use crate::hessenberg::{HessenbergKernel, HessenbergScratch};
-use crate::modal::{ModalFailure, ModalKernel, ModalScratch};
+use crate::modal::{ModalFailure, ModalKernel, ModalScratch, ModalStates};
 use crate::poles::light_modes;
 use crate::ports::{ClosedPorts, PortClosure, PortScratch};
-
-/// Below this fraction of the natural scale `‖C‖‖X‖ + ‖D + jωE‖`, a response
-/// is compared absolutely rather than relatively (it is a near-cancellation,
-/// e.g. a transmission zero, where no method has relative accuracy).
-const CANCELLATION_FLOOR: f64 = 1e-6;
 
 /// How a frequency response was computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -67,8 +64,14 @@ pub enum Rejection {
     /// The eigenvector matrix is too ill conditioned (1-norm condition
     /// estimate, columns scaled to unit length; infinite if singular).
     IllConditioned { condition: f64 },
-    /// The method disagreed with the dense LU solve at a check frequency.
-    Disagrees { omega: f64, rel_error: f64 },
+    /// At a check frequency (rad/s) the method's states had a backward error
+    /// above the tolerance, or its response disagreed with `C X + D + jωE`
+    /// of its own states (relative to `‖C‖‖X‖ + ‖D + jωE‖`), both -.
+    Inaccurate {
+        omega: f64,
+        backward_error: f64,
+        output_discrepancy: f64,
+    },
 }
 
 /// What was checked before a method was accepted. With ports closed
@@ -79,17 +82,21 @@ pub enum Rejection {
 pub struct Verification {
     /// The method used (for the rational kernel).
     pub method: FrfMethod,
-    /// Frequencies at which the method was compared with a dense complex LU
-    /// solve, rad/s (empty for [`FrfMethod::Dense`], which is the reference).
+    /// Frequencies at which the method was checked, rad/s (empty for
+    /// [`FrfMethod::Dense`], which is backward stable by construction; a
+    /// frequency where `jωI − A` is singular is left out).
     pub checked_omega: Vec<f64>,
-    /// Largest relative discrepancy found there (Frobenius norm per frequency,
-    /// relative to `‖G‖`, or to 1e-6 `(‖C‖‖X‖ + ‖D + jωE‖)` where `G` is
-    /// smaller than that), -. A check passes if this is below the tolerance,
-    /// or below `κ ε` where the reference itself is no more accurate.
-    pub max_rel_error: f64,
-    /// Largest 1-norm condition estimate `κ` of `jωI − A` at the check
-    /// frequencies (0 if nothing was checked), -.
-    pub reference_condition: f64,
+    /// Largest normwise backward error there of the method's states
+    /// `X ≈ (jωI − A)⁻¹ B`, per input column in the ∞-norm (see
+    /// [`crate::backward`]): the response is the exact one of a model whose
+    /// `jωI − A` and `B` are perturbed by this much, relatively, -. Its
+    /// forward error is at most about `κ(jωI − A)` times this, as for any
+    /// backward-stable solve. A check passes if it is below the tolerance.
+    pub max_backward_error: f64,
+    /// Largest discrepancy there between the method's response and
+    /// `C X + D + jωE` of its own states (Frobenius norm, relative to
+    /// `‖C‖‖X‖ + ‖D + jωE‖`), -; also checked against the tolerance.
+    pub max_output_discrepancy: f64,
     /// 1-norm condition estimate of the eigenvector matrix (unit columns),
     /// if the eigendecomposition was computed, -.
     pub eigenvector_condition: Option<f64>,
@@ -106,8 +113,8 @@ pub struct Verification {
 }
 
 /// Settings of the method choice. Defaults: start with the modal method,
-/// accept eigenvector condition estimates up to 1e6, require agreement with
-/// the dense solve to 1e-10 relative, check at up to 4 lightly damped poles.
+/// accept eigenvector condition estimates up to 1e6, require a backward error
+/// of at most 1e-10 at the checks, check at up to 4 lightly damped poles.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrfOptions {
     /// The first method tried; the fallbacks follow (modal → Hessenberg →
@@ -117,11 +124,11 @@ pub struct FrfOptions {
     /// for the modal method, -. Default 1e6 (the modal error grows like this
     /// times the rounding unit).
     pub modal_condition_limit: f64,
-    /// Largest accepted relative discrepancy from the dense solve at the
+    /// Largest accepted backward error (and output discrepancy) at the
     /// check frequencies, -. Default 1e-10.
     pub tolerance: f64,
     /// How many of the least damped poles get a check at their damped
-    /// frequency (each check is one O(n³) dense solve). Default 4.
+    /// frequency (each check costs O(n²·m)). Default 4.
     pub pole_checks: usize,
 }
 
@@ -174,7 +181,7 @@ pub struct FrfScratch {
 /// A model prepared for cheap repeated evaluation of
 /// `G(jω) = C (jωI − A)⁻¹ B + D + jωE` at arbitrary ω (rad/s).
 ///
-/// Built once per model (one O(n³) reduction plus a few O(n³) dense checks),
+/// Built once per model (one O(n³) reduction plus a few O(n²) checks),
 /// then each evaluation costs O(n·p·m) (modal) or O(n²·m) (Hessenberg).
 /// It is `Sync`: share it between threads, one [`FrfScratch`] per thread.
 ///
@@ -392,6 +399,16 @@ impl FrfEvaluator {
         };
         let checks = check_frequencies(&poles, grid, options.pole_checks);
         let dense = DenseKernel::new(model);
+        let unchecked = |method, condition, rejected| Verification {
+            method,
+            checked_omega: Vec::new(),
+            max_backward_error: 0.0,
+            max_output_discrepancy: 0.0,
+            eigenvector_condition: condition,
+            rejected,
+            closed_ports: 0,
+            port_loop_condition: 0.0,
+        };
         let mut ev = FrfEvaluator {
             kernel: Kernel::Dense(dense.clone()),
             n_outputs: p,
@@ -402,74 +419,29 @@ impl FrfEvaluator {
             inputs: model.inputs().to_vec(),
             poles,
             ports: None,
-            verification: Verification {
-                method: FrfMethod::Dense,
-                checked_omega: Vec::new(),
-                max_rel_error: 0.0,
-                reference_condition: 0.0,
-                eigenvector_condition: None,
-                rejected: Vec::new(),
-                closed_ports: 0,
-                port_loop_condition: 0.0,
-            },
+            verification: unchecked(FrfMethod::Dense, None, Vec::new()),
         };
-        // Dense references at the check frequencies, computed once for all
-        // candidates (none if the dense method itself comes first). A
-        // singular reference (a pole on the axis) is skipped.
+        // With no dynamics G = D + jωE exactly, and the dense kernel is trivial.
         let first = if n == 0 {
             FrfMethod::Dense
         } else {
             options.first_method
         };
-        let checks = if first == FrfMethod::Dense {
-            Vec::new()
-        } else {
-            checks
-        };
-        let references: Vec<Reference> = checks
-            .iter()
-            .filter_map(|&omega| {
-                let (x, condition) = dense.solve_with_condition(omega)?;
-                let mut g = vec![c64::new(0.0, 0.0); p * m];
-                dense.output(&x, &mut g);
-                let scale = dense.c_norm() * x.norm_l2() + ev.feedthrough_norm(omega);
-                ev.add_feedthrough(omega, &mut g);
-                // The reference is itself only good to about κ ε relative to
-                // the uncancelled size ‖C‖‖X‖: where G is much smaller than
-                // that (a connected tandem at low frequency, whose DC gain is
-                // exactly zero) its relative accuracy is κ ε · scale / |G|,
-                // and a smaller discrepancy cannot be blamed on the candidate.
-                let size = g.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
-                let amplification =
-                    scale / size.max(CANCELLATION_FLOOR * scale).max(f64::MIN_POSITIVE);
-                let allowed = options
-                    .tolerance
-                    .max(condition * f64::EPSILON * amplification.max(1.0));
-                Some(Reference {
-                    omega,
-                    g,
-                    scale,
-                    condition,
-                    allowed,
-                })
-            })
-            .collect();
-        let reference_condition = references.iter().map(|r| r.condition).fold(0.0, f64::max);
-
-        // With no dynamics G = D + jωE exactly, and the dense kernel is trivial.
+        let backward = BackwardCheck::new(model.a(), model.b());
         let mut method = Some(first);
         let mut scratch = FrfScratch::default();
         while let Some(candidate) = method {
-            let kernel = match candidate {
+            // The kernel, and what gives its states X at a check frequency.
+            let (kernel, basis) = match candidate {
                 FrfMethod::Modal => match eig.as_ref() {
                     None => {
                         method = candidate.fallback();
                         continue;
                     }
                     Some(e) => match ModalKernel::new(model, e, options.modal_condition_limit) {
-                        Ok((k, c)) => {
+                        Ok((k, c, basis)) => {
                             condition = Some(c);
-                            Kernel::Modal(k)
+                            (Kernel::Modal(k), Basis::Modal(basis))
                         }
                         Err(ModalFailure::IllConditioned(c)) => {
                             condition = Some(c);
@@ -480,36 +452,61 @@ impl FrfEvaluator {
                     },
                 },
                 FrfMethod::Hessenberg => {
-                    Kernel::Hessenberg(HessenbergKernel::new(model.a(), model.b(), model.c()))
+                    let (k, q) = HessenbergKernel::new(model.a(), model.b(), model.c());
+                    (Kernel::Hessenberg(k), Basis::Hessenberg(q))
                 }
-                FrfMethod::Dense => Kernel::Dense(dense.clone()),
+                FrfMethod::Dense => {
+                    ev.kernel = Kernel::Dense(dense);
+                    ev.verification = unchecked(candidate, condition, rejected);
+                    return Ok((ev, auto_grid));
+                }
             };
             ev.kernel = kernel;
-            if candidate == FrfMethod::Dense {
-                ev.verification = Verification {
-                    method: candidate,
-                    checked_omega: Vec::new(),
-                    max_rel_error: 0.0,
-                    reference_condition: 0.0,
-                    eigenvector_condition: condition,
-                    rejected,
-                    closed_ports: 0,
-                    port_loop_condition: 0.0,
-                };
-                return Ok((ev, auto_grid));
-            }
-            let mut max_rel_error = 0.0_f64;
+            let (mut max_backward_error, mut max_output_discrepancy) = (0.0_f64, 0.0_f64);
+            let mut checked_omega = Vec::with_capacity(checks.len());
             let mut failed = None;
-            for r in &references {
-                let rel = match ev.eval_into(r.omega, &mut scratch) {
-                    Ok(()) => relative_error(&scratch.g, &r.g, r.scale),
-                    Err(_) => f64::INFINITY,
+            for &omega in &checks {
+                let x = match (&basis, &ev.kernel) {
+                    (Basis::Modal(b), _) => Some(b.states(omega)),
+                    (Basis::Hessenberg(q), Kernel::Hessenberg(k)) => {
+                        k.states(q, omega, &mut scratch.hessenberg)
+                    }
+                    _ => unreachable!("a Hessenberg basis belongs to a Hessenberg kernel"),
                 };
-                max_rel_error = max_rel_error.max(rel);
-                if rel.is_nan() || rel > r.allowed {
-                    failed = Some(Rejection::Disagrees {
-                        omega: r.omega,
-                        rel_error: rel,
+                let response = ev.eval_into(omega, &mut scratch);
+                let finite = |x: &Mat<c64>| {
+                    (0..x.ncols()).all(|j| {
+                        (0..x.nrows()).all(|i| x[(i, j)].re.is_finite() && x[(i, j)].im.is_finite())
+                    })
+                };
+                let usable = x.as_ref().is_some_and(finite) && response.is_ok();
+                // A check frequency where jωI − A is singular (a pole on the
+                // axis) has no response to check: the dense LU says which.
+                if !usable && dense.solve(omega).is_none() {
+                    continue;
+                }
+                let (backward_error, output_discrepancy) = match (x, usable) {
+                    (Some(x), true) => {
+                        let mut cx = vec![c64::new(0.0, 0.0); p * m];
+                        dense.output(&x, &mut cx);
+                        ev.add_feedthrough(omega, &mut cx);
+                        let scale = dense.c_norm() * x.norm_l2() + ev.feedthrough_norm(omega);
+                        (
+                            backward.backward_error(omega, &x),
+                            normwise_discrepancy(&scratch.g, &cx, scale),
+                        )
+                    }
+                    _ => (f64::INFINITY, f64::INFINITY),
+                };
+                checked_omega.push(omega);
+                max_backward_error = max_backward_error.max(backward_error);
+                max_output_discrepancy = max_output_discrepancy.max(output_discrepancy);
+                let within = |e: f64| e <= options.tolerance;
+                if !(within(backward_error) && within(output_discrepancy)) {
+                    failed = Some(Rejection::Inaccurate {
+                        omega,
+                        backward_error,
+                        output_discrepancy,
                     });
                     break;
                 }
@@ -517,9 +514,9 @@ impl FrfEvaluator {
             let Some(reason) = failed else {
                 ev.verification = Verification {
                     method: candidate,
-                    checked_omega: references.iter().map(|r| r.omega).collect(),
-                    max_rel_error,
-                    reference_condition,
+                    checked_omega,
+                    max_backward_error,
+                    max_output_discrepancy,
                     eigenvector_condition: condition,
                     rejected,
                     closed_ports: 0,
@@ -665,32 +662,24 @@ impl FrfEvaluator {
     }
 }
 
-/// A dense solution at one check frequency.
-struct Reference {
-    /// rad/s
-    omega: f64,
-    /// `G`, p × m row-major.
-    g: Vec<c64>,
-    /// `‖C‖‖X‖ + ‖D + jωE‖`, the size of `G` without cancellation.
-    scale: f64,
-    /// Condition estimate of `jωI − A`.
-    condition: f64,
-    /// Largest accepted relative discrepancy here.
-    allowed: f64,
+/// What a candidate kernel's states at a check frequency are computed from.
+enum Basis {
+    /// The eigenbasis of the modal kernel.
+    Modal(ModalStates),
+    /// The `Q` of the Hessenberg kernel's `A = Q H Qᵀ`.
+    Hessenberg(Mat<f64>),
 }
 
-/// `‖got − want‖_F / max(‖want‖_F, floor · scale)`.
-fn relative_error(got: &[c64], want: &[c64], scale: f64) -> f64 {
+/// `‖got − want‖_F / scale` (0 if both are zero at zero scale).
+fn normwise_discrepancy(got: &[c64], want: &[c64], scale: f64) -> f64 {
     let diff = got
         .iter()
         .zip(want)
         .map(|(a, b)| (a - b).norm_sqr())
         .sum::<f64>()
         .sqrt();
-    let size = want.iter().map(|b| b.norm_sqr()).sum::<f64>().sqrt();
-    let denom = size.max(CANCELLATION_FLOOR * scale);
-    if denom > 0.0 {
-        diff / denom
+    if scale > 0.0 {
+        diff / scale
     } else if diff == 0.0 {
         0.0
     } else {

@@ -82,7 +82,9 @@ fn lo(i: usize) -> usize {
 }
 
 impl HessenbergKernel {
-    pub(crate) fn new(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>) -> Self {
+    /// The kernel and the orthogonal `Q` of `A = Q H Qᵀ` (for
+    /// [`HessenbergKernel::states`]).
+    pub(crate) fn new(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>) -> (Self, Mat<f64>) {
         let (n, m, p) = (a.nrows(), b.ncols(), c.nrows());
         let (hm, q) = hessenberg_reduce(a);
         let mut row_start = Vec::with_capacity(n + 1);
@@ -102,7 +104,7 @@ impl HessenbergKernel {
             .flat_map(|i| (0..n).map(move |j| (i, j)))
             .map(|(i, j)| cq_m[(i, j)])
             .collect();
-        HessenbergKernel {
+        let kernel = HessenbergKernel {
             n,
             m,
             p,
@@ -110,13 +112,56 @@ impl HessenbergKernel {
             row_start,
             qt_b,
             cq,
-        }
+        };
+        (kernel, q)
     }
 
     /// `C (jωI − A)⁻¹ B` at `omega` (rad/s) into `out` (p × m, row-major).
     /// Returns `false` if `jωI − H` is exactly singular or the result overflows.
     pub(crate) fn eval(&self, omega: f64, out: &mut [c64], s: &mut HessenbergScratch) -> bool {
+        if !self.solve(omega, s) {
+            return false;
+        }
         let (n, m, p) = (self.n, self.m, self.p);
+        let y = &s.y;
+        for o in 0..p {
+            let c_row = &self.cq[o * n..(o + 1) * n];
+            let g = &mut out[o * m..(o + 1) * m];
+            g.fill(c64::new(0.0, 0.0));
+            for (i, &cv) in c_row.iter().enumerate() {
+                for (a, &b) in g.iter_mut().zip(&y[i * m..(i + 1) * m]) {
+                    *a += b * cv;
+                }
+            }
+        }
+        out[..p * m]
+            .iter()
+            .all(|z| z.re.is_finite() && z.im.is_finite())
+    }
+
+    /// The states `X = Q Y = (jωI − A)⁻¹ B` (n × m) at `omega` (rad/s), with
+    /// the `q` returned by [`HessenbergKernel::new`]; `None` if `jωI − H` is
+    /// exactly singular.
+    pub(crate) fn states(
+        &self,
+        q: &Mat<f64>,
+        omega: f64,
+        s: &mut HessenbergScratch,
+    ) -> Option<Mat<c64>> {
+        if !self.solve(omega, s) {
+            return None;
+        }
+        let (n, m) = (self.n, self.m);
+        let yr = Mat::from_fn(n, m, |i, j| s.y[i * m + j].re);
+        let yi = Mat::from_fn(n, m, |i, j| s.y[i * m + j].im);
+        let (xr, xi) = (q * &yr, q * &yi);
+        Some(Mat::from_fn(n, m, |i, j| c64::new(xr[(i, j)], xi[(i, j)])))
+    }
+
+    /// `Y = (jωI − H)⁻¹ Qᵀ B` into `s.y` (n × m, row-major); `false` if
+    /// `jωI − H` is exactly singular.
+    fn solve(&self, omega: f64, s: &mut HessenbergScratch) -> bool {
+        let (n, m) = (self.n, self.m);
         s.w.clear();
         s.w.extend(self.h.iter().map(|&x| c64::new(-x, 0.0)));
         for i in 0..n {
@@ -168,19 +213,7 @@ impl HessenbergKernel {
                 *a *= r;
             }
         }
-        for o in 0..p {
-            let c_row = &self.cq[o * n..(o + 1) * n];
-            let g = &mut out[o * m..(o + 1) * m];
-            g.fill(c64::new(0.0, 0.0));
-            for (i, &cv) in c_row.iter().enumerate() {
-                for (a, &b) in g.iter_mut().zip(&y[i * m..(i + 1) * m]) {
-                    *a += b * cv;
-                }
-            }
-        }
-        out[..p * m]
-            .iter()
-            .all(|z| z.re.is_finite() && z.im.is_finite())
+        true
     }
 }
 

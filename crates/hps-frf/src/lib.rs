@@ -12,15 +12,18 @@
 //!   when the eigenvector matrix is well conditioned;
 //! - [`FrfMethod::Hessenberg`]: `A = Q H Qᵀ`, an O(n²) Hessenberg solve per
 //!   frequency (Laub 1981), for nearly defective `A`;
-//! - [`FrfMethod::Dense`]: a dense complex LU per frequency, the reference.
+//! - [`FrfMethod::Dense`]: a dense complex LU per frequency, backward stable.
 //!
-//! The chosen method is verified against the dense solve at a handful of
-//! frequencies (grid ends and middle, and the grid points nearest to the four
-//! least damped poles) and the next method is taken if it disagrees by more
-//! than 1e-10 relative, or by more than `κ(jωI − A) ε` where the dense
-//! reference itself cannot certify 1e-10; the result records the method used
-//! and what was checked ([`FrequencyResponse::method`],
-//! [`FrequencyResponse::verification`]).
+//! The chosen method is verified at a handful of frequencies (grid ends and
+//! middle, and the grid points nearest to the four least damped poles) by
+//! putting its states `X ≈ (jωI − A)⁻¹ B` back into the original `A` and `B`:
+//! the next method is taken if their normwise backward error exceeds 1e-10
+//! (the dense and Hessenberg LUs have a few rounding units; a modal sum over
+//! a nearly defective eigenbasis has far more), or if its response differs
+//! from `C X + D + jωE` by more than 1e-10 of `‖C‖‖X‖ + ‖D + jωE‖`. Each
+//! check costs O(n²·m), where a dense reference solve would cost O(n³). The
+//! result records the method used and what was checked
+//! ([`FrequencyResponse::method`], [`FrequencyResponse::verification`]).
 //!
 //! Non-rational parts of a model (a conductor's frequency-dependent friction)
 //! are closed around the rational kernel at ports: [`PortClosure`] lists
@@ -33,6 +36,7 @@
 //! Everything is SI and rad/s inside; Hz appears only in `_hz` names. The
 //! crate does no IO.
 
+mod backward;
 mod condest;
 mod dense;
 mod error;

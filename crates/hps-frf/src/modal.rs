@@ -12,7 +12,9 @@ use faer::linalg::solvers::{Eigen, Solve};
 use faer::{c64, Mat};
 use hps_lti::StateSpace;
 
-use crate::condest::{inverse_norm1_estimate, norm1};
+use std::f64::consts::{FRAC_1_SQRT_2, SQRT_2};
+
+use crate::condest::{inverse_norm1_estimate, inverse_norm1_estimate_by, norm1};
 
 /// Poles and residues of a diagonalisable model.
 #[derive(Clone, Debug)]
@@ -40,6 +42,155 @@ pub(crate) struct ModalScratch {
     im: Vec<f64>,
 }
 
+/// The eigenbasis behind a [`ModalKernel`], kept while the kernel is checked:
+/// the states are `X = V (jωI − Λ)⁻¹ W B`.
+pub(crate) struct ModalStates {
+    /// Eigenvectors with unit columns, n × n.
+    v: Mat<c64>,
+    /// `W B = V⁻¹ B`, n × m.
+    wb: Mat<c64>,
+    lambda: Vec<c64>,
+}
+
+impl ModalStates {
+    /// `X = (jωI − A)⁻¹ B` (n × m) as the modal method has it at `omega` (rad/s).
+    pub(crate) fn states(&self, omega: f64) -> Mat<c64> {
+        let jw = c64::new(0.0, omega);
+        let scaled = Mat::from_fn(self.wb.nrows(), self.wb.ncols(), |k, j| {
+            self.wb[(k, j)] / (jw - self.lambda[k])
+        });
+        &self.v * &scaled
+    }
+}
+
+/// The unit-column eigenvector matrix of a real `A` as a real matrix:
+/// `V = V_r T`, where a real eigenvector is its own column of `V_r` and a
+/// conjugate pair `v, v̄ = (a ± j b) / √2` has the columns `a, b`, so that
+/// `T` is block diagonal with the unitary blocks `[[1, 1], [j, −j]] / √2`.
+/// `V⁻¹ = Tᴴ V_r⁻¹` then needs the LU of a real matrix (a quarter of the
+/// complex one's work), and `κ₂(V) = κ₂(V_r)`.
+struct RealForm {
+    vr: Mat<f64>,
+    /// `true` at the first column of each conjugate pair.
+    pair_start: Vec<bool>,
+}
+
+impl RealForm {
+    /// The real form, if every real eigenvalue has a real eigenvector and
+    /// every complex one is followed by its conjugate with the conjugate
+    /// eigenvector (as faer returns them for a real matrix).
+    fn of(lambda: &[c64], v: &Mat<c64>) -> Option<RealForm> {
+        let n = lambda.len();
+        let mut pair_start = vec![false; n];
+        let mut k = 0;
+        while k < n {
+            let real_column = (0..n).all(|i| v[(i, k)].im == 0.0);
+            if lambda[k].im == 0.0 && real_column {
+                k += 1;
+            } else if k + 1 < n
+                && lambda[k + 1] == lambda[k].conj()
+                && (0..n).all(|i| v[(i, k + 1)] == v[(i, k)].conj())
+            {
+                pair_start[k] = true;
+                k += 2;
+            } else {
+                return None;
+            }
+        }
+        let vr = Mat::from_fn(n, n, |i, j| {
+            if pair_start[j] {
+                SQRT_2 * v[(i, j)].re
+            } else if j > 0 && pair_start[j - 1] {
+                SQRT_2 * v[(i, j - 1)].im
+            } else {
+                v[(i, j)].re
+            }
+        });
+        Some(RealForm { vr, pair_start })
+    }
+
+    /// `x ← Tᴴ x` (`x` indexed by mode).
+    fn apply_t_adjoint(&self, x: &mut [c64]) {
+        for k in (0..x.len()).filter(|&k| self.pair_start[k]) {
+            let (y0, y1) = (x[k], x[k + 1]);
+            let jy1 = c64::new(-y1.im, y1.re);
+            x[k] = (y0 - jy1) * FRAC_1_SQRT_2;
+            x[k + 1] = (y0 + jy1) * FRAC_1_SQRT_2;
+        }
+    }
+
+    /// `x ← T x` (`x` indexed by mode).
+    fn apply_t(&self, x: &mut [c64]) {
+        for k in (0..x.len()).filter(|&k| self.pair_start[k]) {
+            let (z0, z1) = (x[k], x[k + 1]);
+            let d = z0 - z1;
+            x[k] = (z0 + z1) * FRAC_1_SQRT_2;
+            x[k + 1] = c64::new(-d.im, d.re) * FRAC_1_SQRT_2;
+        }
+    }
+
+    /// The 1-norm condition estimate of `V` (given, unit columns) and
+    /// `W B = V⁻¹ B`.
+    fn condition_and_solve(&self, v: &Mat<c64>, b: &Mat<f64>) -> (f64, Mat<c64>) {
+        let n = self.vr.nrows();
+        let lu = self.vr.partial_piv_lu();
+        // A complex right-hand side as its real and imaginary columns.
+        let by_parts = |x: &mut Mat<c64>, transpose: bool| {
+            let mut parts = Mat::from_fn(
+                n,
+                2,
+                |i, j| {
+                    if j == 0 {
+                        x[(i, 0)].re
+                    } else {
+                        x[(i, 0)].im
+                    }
+                },
+            );
+            if transpose {
+                lu.solve_transpose_in_place(&mut parts);
+            } else {
+                lu.solve_in_place(&mut parts);
+            }
+            for i in 0..n {
+                x[(i, 0)] = c64::new(parts[(i, 0)], parts[(i, 1)]);
+            }
+        };
+        let column = |x: &mut Mat<c64>| -> Vec<c64> { (0..n).map(|i| x[(i, 0)]).collect() };
+        let solve = |x: &mut Mat<c64>| {
+            by_parts(x, false);
+            let mut y = column(x);
+            self.apply_t_adjoint(&mut y);
+            for (i, y) in y.into_iter().enumerate() {
+                x[(i, 0)] = y;
+            }
+        };
+        // V⁻ᴴ = V_r⁻ᵀ T (V_r is real).
+        let solve_adjoint = |z: &mut Mat<c64>| {
+            let mut y = column(z);
+            self.apply_t(&mut y);
+            for (i, y) in y.into_iter().enumerate() {
+                z[(i, 0)] = y;
+            }
+            by_parts(z, true);
+        };
+        let condition = norm1(v.as_ref()) * inverse_norm1_estimate_by(n, solve, solve_adjoint);
+        let y = lu.solve(b);
+        let mut wb = Mat::from_fn(n, b.ncols(), |i, j| c64::new(y[(i, j)], 0.0));
+        let mut col = vec![c64::new(0.0, 0.0); n];
+        for j in 0..b.ncols() {
+            for (i, c) in col.iter_mut().enumerate() {
+                *c = wb[(i, j)];
+            }
+            self.apply_t_adjoint(&mut col);
+            for (i, c) in col.iter().enumerate() {
+                wb[(i, j)] = *c;
+            }
+        }
+        (condition, wb)
+    }
+}
+
 /// Why the modal form could not be built.
 pub(crate) enum ModalFailure {
     /// 1-norm condition estimate of the column-normalised `V` above the limit.
@@ -54,7 +205,7 @@ impl ModalKernel {
         model: &StateSpace,
         eig: &Eigen<f64>,
         condition_limit: f64,
-    ) -> Result<(Self, f64), ModalFailure> {
+    ) -> Result<(Self, f64, ModalStates), ModalFailure> {
         let (n, m, p) = (model.n_states(), model.n_inputs(), model.n_outputs());
         let u = eig.U();
         // Unit columns: the condition number then measures how close to
@@ -71,17 +222,22 @@ impl ModalKernel {
                 u[(i, j)]
             }
         });
-        let lu = v.partial_piv_lu();
-        let condition = norm1(v.as_ref()) * inverse_norm1_estimate(&lu, n);
+        let lambda: Vec<c64> = (0..n).map(|k| eig.S()[k]).collect();
+        let (condition, wb) = match RealForm::of(&lambda, &v) {
+            Some(real) => real.condition_and_solve(&v, model.b()),
+            None => {
+                let lu = v.partial_piv_lu();
+                let condition = norm1(v.as_ref()) * inverse_norm1_estimate(&lu, n);
+                let b = Mat::from_fn(n, m, |i, j| c64::new(model.b()[(i, j)], 0.0));
+                (condition, lu.solve(&b))
+            }
+        };
         if !(condition.is_finite() && condition <= condition_limit) {
             return Err(ModalFailure::IllConditioned(condition));
         }
-        let b = Mat::from_fn(n, m, |i, j| c64::new(model.b()[(i, j)], 0.0));
         let c = Mat::from_fn(p, n, |i, j| c64::new(model.c()[(i, j)], 0.0));
-        let wb = lu.solve(&b);
         let cv = &c * &v;
         let residue = |k: usize, q: usize| cv[(q / m, k)] * wb[(k, q % m)];
-        let lambda: Vec<c64> = (0..n).map(|k| eig.S()[k]).collect();
 
         // Split into conjugate pairs (adjacent, exactly conjugate) and the rest.
         let (mut singles, mut pairs) = (Vec::new(), Vec::new());
@@ -122,7 +278,7 @@ impl ModalKernel {
         if !all.iter().all(|x| x.iter().all(|v| v.is_finite())) {
             return Err(ModalFailure::IllConditioned(f64::INFINITY));
         }
-        Ok((kernel, condition))
+        Ok((kernel, condition, ModalStates { v, wb, lambda }))
     }
 
     /// `Σ_k R_k / (jω − λ_k)` at `omega` (rad/s), added to `out` (p × m,
@@ -183,5 +339,55 @@ impl ModalKernel {
             *g += c64::new(re, im);
         }
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_real_form_solves_and_conditions_as_the_complex_eigenvector_matrix() {
+        // Reference: a second method, the complex LU of V itself. W B = V⁻¹ B
+        // agrees to 1e-12 relative to ‖W B‖ (both are backward stable, κ(V)
+        // is modest here), and the condition estimates, which estimate the
+        // same ‖V‖₁ ‖V⁻¹‖₁ from different solves, agree within a factor 3
+        // (Hager's estimator is a lower bound usually within 3).
+        let n = 24;
+        // Uniform pseudo-random entries in [−0.5, 0.5) (a 64-bit LCG), so
+        // that the eigenvalues are distinct and the eigenbasis well posed.
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut uniform = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let a = Mat::from_fn(n, n, |_, _| uniform());
+        let b = Mat::from_fn(n, 2, |i, j| ((i * 3 + j) as f64 * 0.9).cos());
+        let eig = a.eigen().unwrap();
+        let lambda: Vec<c64> = (0..n).map(|k| eig.S()[k]).collect();
+        assert!(
+            lambda.iter().any(|l| l.im != 0.0),
+            "no conjugate pair to test"
+        );
+        let u = eig.U();
+        let v = Mat::from_fn(n, n, |i, j| {
+            let norm = (0..n).map(|r| u[(r, j)].norm_sqr()).sum::<f64>().sqrt();
+            u[(i, j)] / norm
+        });
+        let real = RealForm::of(&lambda, &v).expect("faer returns a real form");
+        let (condition, wb) = real.condition_and_solve(&v, &b);
+
+        let lu = v.partial_piv_lu();
+        let want_condition = norm1(v.as_ref()) * inverse_norm1_estimate(&lu, n);
+        let bc = Mat::from_fn(n, 2, |i, j| c64::new(b[(i, j)], 0.0));
+        let want = lu.solve(&bc);
+        let err = (&wb - &want).norm_l2() / want.norm_l2();
+        assert!(err <= 1e-12, "relative difference {err:e}");
+        assert!(
+            condition <= 3.0 * want_condition && want_condition <= 3.0 * condition,
+            "{condition} against {want_condition}"
+        );
     }
 }

@@ -149,10 +149,16 @@ fn verification_catches_a_bad_modal_result_the_condition_test_let_through() {
         .rejected
         .iter()
         .any(|(m, _)| *m == FrfMethod::Modal));
-    // Accepted within the reference's own accuracy, κ(jωI − A) ε.
+    // The modal states were refused by their backward error (the defective
+    // eigenbasis gives states far from any nearby model's), and the method
+    // taken instead is backward stable: its backward error is within the
+    // default tolerance, 1e-10, and its response agrees with C X of its own
+    // states to that tolerance.
     let v = r.verification();
+    assert!(v.rejected.iter().any(|(m, why)| *m == FrfMethod::Modal
+        && matches!(why, hps_frf::Rejection::Inaccurate { backward_error, .. } if *backward_error > 1e-10)));
     assert!(
-        v.max_rel_error <= 1e-10_f64.max(v.reference_condition * f64::EPSILON),
+        v.max_backward_error <= 1e-10 && v.max_output_discrepancy <= 1e-10,
         "{v:?}"
     );
 }
@@ -187,14 +193,13 @@ fn low_frequency_limit_equals_static_gain_for_the_chain() {
     }
 }
 
-#[test]
-fn dc_gain_rejects_a_singular_a() {
-    // Reference: a free mass (ẍ = u) has A = [[0, 1], [0, 0]], exactly singular.
-    let a = Mat::from_fn(2, 2, |i, j| if (i, j) == (0, 1) { 1.0 } else { 0.0 });
+/// `ẋ = A x + [0, 1]ᵀ u`, `y = x₁`: a second-order system in (x, v) driven
+/// on its velocity and observed by its position.
+fn position_from_force(a: Mat<f64>) -> hps_lti::StateSpace {
     let b = Mat::from_fn(2, 1, |i, _| if i == 1 { 1.0 } else { 0.0 });
     let c = Mat::from_fn(1, 2, |_, j| if j == 0 { 1.0 } else { 0.0 });
     let s = |n: &str| hps_lti::Signal::new(n, "m", n);
-    let model = hps_lti::StateSpace::new(
+    hps_lti::StateSpace::new(
         a,
         b,
         c,
@@ -204,12 +209,45 @@ fn dc_gain_rejects_a_singular_a() {
         vec![s("u")],
         vec![s("y")],
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn dc_gain_rejects_a_singular_a() {
+    // Reference: a free mass (ẍ = u) has A = [[0, 1], [0, 0]], exactly singular.
+    let a = Mat::from_fn(2, 2, |i, j| if (i, j) == (0, 1) { 1.0 } else { 0.0 });
+    let model = position_from_force(a);
     let err = dc_gain(&model).unwrap_err();
     assert!(matches!(err, FrfError::SingularA { .. }), "{err}");
     // The closed form at ω = 2 rad/s is 1 / (jω)² = −1/4.
     let g = evaluate_at(&model, 2.0).unwrap();
     assert!((g[(0, 0)] - c64::new(-0.25, 0.0)).norm() <= 1e-15);
+}
+
+#[test]
+fn a_check_frequency_on_an_undamped_pole_is_left_out_not_failed() {
+    // Reference (closed form): the undamped oscillator ẍ = −4x + u has poles
+    // ±2j, so jωI − A is exactly singular at ω = 2 rad/s, the middle of the
+    // grid [1, 2, 4]: no method has a response there to check. The modal
+    // method is kept (checked at 1 and 4 rad/s, where G = 1 / (4 − ω²) to
+    // 1e-14), and the sweep then fails at the pole, naming it.
+    let a = Mat::from_fn(2, 2, |i, j| match (i, j) {
+        (0, 1) => 1.0,
+        (1, 0) => -4.0,
+        _ => 0.0,
+    });
+    let model = position_from_force(a);
+    let grid = FrequencyGrid::from_rad_per_s(vec![1.0, 2.0, 4.0]).unwrap();
+    let ev = FrfEvaluator::for_grid(&model, &grid, &FrfOptions::default()).unwrap();
+    assert_eq!(ev.method(), FrfMethod::Modal, "{:?}", ev.verification());
+    assert_eq!(ev.verification().checked_omega, vec![1.0, 4.0]);
+    let mut g = Mat::zeros(1, 1);
+    for w in [1.0, 4.0] {
+        ev.eval(w, &mut g).unwrap();
+        let want = 1.0 / (4.0 - w * w);
+        assert!((g[(0, 0)] - c64::new(want, 0.0)).norm() <= 1e-14 * want.abs());
+    }
+    assert!(matches!(ev.sweep(&grid), Err(FrfError::SingularAt { .. })));
 }
 
 #[test]

@@ -123,7 +123,7 @@ def main() -> None:
         systems.append(("random stable, n = 1000", random_stable(1000, 3, 3, 1), (1e-3, 10.0), 20))
 
     print(f"hps {hps.__version__}, python-control {control.__version__}, numpy {np.__version__}; "
-          f"3 x 3, {FREQS} log-spaced frequencies; best of 3 (1 at n = 1000)")
+          f"3 x 3, {FREQS} log-spaced frequencies; hps and numpy best of 3, python-control 1 run")
     lines = [
         "| system | hps CLI `frf --state-space` (whole command) | hps Python `state_space_frf` (setup) | "
         "python-control `frequency_response` | numpy eig (setup) | control / hps Python | "
@@ -133,13 +133,15 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         for name, (a, b, c, d), (f_lo, f_hi), sub in systems:
-            repeat = 1 if a.shape[0] >= 1000 else 3
+            repeat = 3
             f = np.logspace(np.log10(f_lo), np.log10(f_hi), FREQS)
             w = 2 * np.pi * f
             t_py, g_py = timed(lambda: hps.state_space_frf(a, b, c, d, f), repeat)
             t_setup, _ = timed(lambda: hps.state_space_frf(a, b, c, d, f[:1]), repeat)
             t_ctrl, idx, g_ctrl = control_frf(a, b, c, d, w, sub)
-            t_eig_setup, t_eig, g_eig = eig_frf(a, b, c, d, w)
+            runs = [eig_frf(a, b, c, d, w) for _ in range(repeat)]
+            t_eig_setup, t_eig = min(r[0] for r in runs), min(r[1] for r in runs)
+            g_eig = runs[-1][2]
             t_cli, f_cli, g_cli, method = cli_frf(hps_bin, a, b, c, d, f_lo, f_hi, tmp)
             # Agreement: hps Python against python-control and numpy at the
             # same frequencies; the CLI (its own grid) against python-control
