@@ -1061,6 +1061,15 @@ impl Model {
         for (k, &c) in comp.conductors.iter().enumerate() {
             q[k] = ws.guess[c];
         }
+        // A reference flow: the largest piston of the network at 1 m/s, m³/s.
+        // 1e-13 of it (about 1e-15 m³/s) is far below what any analysis
+        // resolves (the integrator's volume tolerance is 1e-9 m times the
+        // piston area, reached by this flow only after 10⁴ s).
+        let q_ref = comp
+            .units
+            .iter()
+            .map(|&u| self.units[u].area * 1.0)
+            .fold(f64::MIN_POSITIVE, f64::max);
         for _ in 0..100 {
             flows(&q[..n], &mut qv[..]);
             hess[..n * n].iter_mut().for_each(|h| *h = 0.0);
@@ -1105,6 +1114,21 @@ impl Model {
                 mem,
             );
             let step = &grad[..n];
+            // Near the root Newton converges quadratically and its step is the
+            // error: once it is below the tolerance, take it and stop. (A line
+            // search there compares potentials that differ by less than their
+            // rounding and would halve the step up to 60 times for nothing.)
+            // The tolerance is relative to the largest flow, or to `q_ref`
+            // where the flows are near zero: there the step stalls at its
+            // rounding floor (about 1e-17 m³/s) and never meets a tolerance
+            // relative to flows of 1e-9 m³/s.
+            let scale: f64 = q[..n].iter().map(|v| v.abs()).fold(q_ref, f64::max);
+            if step.iter().all(|s| s.abs() <= 1e-13 * scale) {
+                for k in 0..n {
+                    q[k] -= step[k];
+                }
+                break;
+            }
             let phi0 = potential(&q[..n], &mut qv[..]);
             let mut t = 1.0;
             let mut accepted = false;
@@ -1120,7 +1144,6 @@ impl Model {
                 t *= 0.5;
             }
             let size: f64 = step.iter().map(|s| (t * s).abs()).fold(0.0, f64::max);
-            let scale: f64 = q[..n].iter().map(|v| v.abs()).fold(1e-12, f64::max);
             if !accepted || size <= 1e-13 * scale {
                 break;
             }

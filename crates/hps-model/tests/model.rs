@@ -384,15 +384,18 @@ mod statics {
 /// The algebraic conductor flows of a vehicle with two separate networks
 /// (a pair, and a tridem chain whose two conductors share the middle unit)
 /// satisfy each conductor's own equation `Δp_c(q_c) = P1_from − P1_to`
-/// (MODEL.md §3.6) at a state far from equilibrium, for both friction laws:
+/// (MODEL.md §3.6) at a state far from equilibrium and at one near rest
+/// (flows of about 1e-9 m³/s, where the solver's step reaches its rounding
+/// floor before a tolerance relative to the flows), for both friction laws:
 /// the reference is the law itself, evaluated at the solver's flows.
 #[test]
 fn algebraic_conductor_networks_satisfy_the_conductor_equations() {
     let text = include_str!("../../../fixtures/six-axle-two-groups.json");
-    for friction in [
+    let laws = [
         hps_model::ConductorFriction::Laminar,
         hps_model::ConductorFriction::AllRegime,
-    ] {
+    ];
+    for (friction, size) in laws.into_iter().flat_map(|f| [(f, 1.0), (f, 1e-7)]) {
         let v = Vehicle::from_json_str(text)
             .unwrap()
             .with_conductor_law(Some(friction), None);
@@ -402,14 +405,17 @@ fn algebraic_conductor_networks_satisfy_the_conductor_equations() {
         // up to about 0.3 m/s drive flows well into the turbulent range).
         for (i, xi) in x.iter_mut().enumerate() {
             let s = ((i as f64 + 1.0) * 1.618_033_988_75).fract() - 0.5;
-            *xi += if m.layout.is_volume(i) {
-                1e-6 * s
-            } else {
-                0.02 * s
-            };
+            *xi += size
+                * if m.layout.is_volume(i) {
+                    1e-6 * s
+                } else {
+                    0.02 * s
+                };
         }
         let n_axles = m.axles.len();
-        let zr_dot: Vec<f64> = (0..n_axles).map(|a| 0.3 * (a as f64 - 2.5)).collect();
+        let zr_dot: Vec<f64> = (0..n_axles)
+            .map(|a| size * 0.3 * (a as f64 - 2.5))
+            .collect();
         let ws = m.internals(&x, &vec![0.0; n_axles], &zr_dot).unwrap();
         let mut largest_flow: f64 = 0.0;
         for (c, cd) in m.conductors.iter().enumerate() {
@@ -418,13 +424,17 @@ fn algebraic_conductor_networks_satisfy_the_conductor_equations() {
             let dp = ws.p1[cd.from] - ws.p1[cd.to];
             let r = cd.law.pressure_drop(q) - dp;
             // Tolerance: 1e-9 of the static pressure (the solver stops at a
-            // relative step of 1e-13 in q).
+            // step of 1e-13 of the flows, or near rest of 1e-13 of a piston's
+            // flow at 1 m/s, times slopes of up to about 1e12 Pa s/m³).
             assert!(
                 r.abs() <= 1e-9 * ws.p1[cd.from].abs(),
                 "{friction:?} conductor {}: residual {r:e} Pa of {dp:e}",
                 cd.name
             );
         }
-        assert!(largest_flow > 1e-4, "the test state drives no flow");
+        assert!(
+            largest_flow > 1e-4 * size,
+            "the test state drives no flow ({largest_flow:e} m³/s)"
+        );
     }
 }
