@@ -11,9 +11,17 @@
 //! is the smallest relative perturbation of `jωI − A` and `b_j` for which
 //! `x_j` is the exact solution. A backward-stable solve (the dense LU, the
 //! Hessenberg LU) has `η` of a few rounding units; the modal sum has about
-//! `κ(V) ε`, and much more where the eigenbasis is nearly defective. The
-//! check costs O(n²·m) per frequency (two real products with `A`), where a
-//! dense reference solve costs O(n³).
+//! `κ(V) ε`, and much more where the eigenbasis is nearly defective.
+//!
+//! A small `η` does not make `C X` accurate where `G` is much smaller than
+//! `‖C‖‖X‖` (a cancellation, e.g. a connected tandem's zero DC gain): there
+//! the forward error matters, and it is estimated as LAPACK's refinement
+//! does, by the correction `δ = M⁻¹ r` that the method itself computes from
+//! the residual `r` (first order in the error, so the method's own
+//! inaccuracy does not spoil it), against `κ₁(jωI − A) ε`, what any
+//! backward-stable solve leaves (`κ₁` by Hager's estimator with the
+//! method's own solves). Each check costs O(n²·m) (products with `A` and a
+//! few of the method's solves), where a dense reference solve costs O(n³).
 
 use faer::{c64, Mat};
 
@@ -23,6 +31,8 @@ pub(crate) struct BackwardCheck<'a> {
     b: &'a Mat<f64>,
     /// `Σ_{j≠i} |a_ij|` per row.
     off_diagonal: Vec<f64>,
+    /// `Σ_{i≠j} |a_ij|` per column.
+    off_diagonal_columns: Vec<f64>,
     /// `‖b_j‖∞` per column.
     b_norm: Vec<f64>,
 }
@@ -30,14 +40,12 @@ pub(crate) struct BackwardCheck<'a> {
 impl<'a> BackwardCheck<'a> {
     pub(crate) fn new(a: &'a Mat<f64>, b: &'a Mat<f64>) -> Self {
         let n = a.nrows();
-        let off_diagonal = (0..n)
-            .map(|i| {
-                (0..n)
-                    .filter(|&j| j != i)
-                    .map(|j| a[(i, j)].abs())
-                    .sum::<f64>()
-            })
-            .collect();
+        // Σ |a_ij| over the off-diagonal entries of row (or column) k.
+        let off = |k: usize, entry: &dyn Fn(usize) -> f64| -> f64 {
+            (0..n).filter(|&l| l != k).map(entry).sum()
+        };
+        let off_diagonal = (0..n).map(|i| off(i, &|j| a[(i, j)].abs())).collect();
+        let off_diagonal_columns = (0..n).map(|j| off(j, &|i| a[(i, j)].abs())).collect();
         let b_norm = (0..b.ncols())
             .map(|j| (0..n).map(|i| b[(i, j)].abs()).fold(0.0, f64::max))
             .collect();
@@ -45,8 +53,18 @@ impl<'a> BackwardCheck<'a> {
             a,
             b,
             off_diagonal,
+            off_diagonal_columns,
             b_norm,
         }
+    }
+
+    /// `‖jωI − A‖₁`.
+    pub(crate) fn matrix_norm1(&self, omega: f64) -> f64 {
+        self.off_diagonal_columns
+            .iter()
+            .enumerate()
+            .map(|(j, off)| off + self.a[(j, j)].hypot(omega))
+            .fold(0.0, f64::max)
     }
 
     /// `‖jωI − A‖∞`.
@@ -58,38 +76,44 @@ impl<'a> BackwardCheck<'a> {
             .fold(0.0, f64::max)
     }
 
-    /// The largest `η_j` over the columns of `x` (n × m); NaN or infinite if
-    /// `x` is not finite.
-    pub(crate) fn backward_error(&self, omega: f64, x: &Mat<c64>) -> f64 {
+    /// The residual `r = b − (jωI − A) x` (n × m) and the largest `η_j`
+    /// (infinite if anything is not finite).
+    pub(crate) fn residual(&self, omega: f64, x: &Mat<c64>) -> (Mat<c64>, f64) {
         let (n, m) = (x.nrows(), x.ncols());
         let xr = Mat::from_fn(n, m, |i, j| x[(i, j)].re);
         let xi = Mat::from_fn(n, m, |i, j| x[(i, j)].im);
         let (axr, axi) = (self.a * &xr, self.a * &xi);
+        // r = b − (jωI − A) x = (b + ω Im x + A Re x) + j (A Im x − ω Re x).
+        let r = Mat::from_fn(n, m, |i, j| {
+            c64::new(
+                self.b[(i, j)] + omega * xi[(i, j)] + axr[(i, j)],
+                axi[(i, j)] - omega * xr[(i, j)],
+            )
+        });
         let m_norm = self.matrix_norm(omega);
-        (0..m)
-            .map(|j| {
-                // r = b − (jωI − A) x = (b + ω Im x + A Re x) + j (A Im x − ω Re x).
-                let mut r_norm = 0.0_f64;
-                let mut x_norm = 0.0_f64;
-                for i in 0..n {
-                    let re = self.b[(i, j)] + omega * xi[(i, j)] + axr[(i, j)];
-                    let im = axi[(i, j)] - omega * xr[(i, j)];
-                    r_norm = r_norm.max(re.hypot(im));
-                    x_norm = x_norm.max(x[(i, j)].norm());
-                    if !(re.is_finite() && im.is_finite()) {
-                        return f64::INFINITY;
-                    }
-                }
-                let denominator = m_norm * x_norm + self.b_norm[j];
-                if denominator > 0.0 {
-                    r_norm / denominator
-                } else if r_norm == 0.0 {
-                    0.0
-                } else {
-                    f64::INFINITY
-                }
-            })
-            .fold(0.0, f64::max)
+        let mut eta = 0.0_f64;
+        for j in 0..m {
+            let (mut r_norm, mut x_norm) = (0.0_f64, 0.0_f64);
+            for i in 0..n {
+                r_norm = r_norm.max(r[(i, j)].norm());
+                x_norm = x_norm.max(x[(i, j)].norm());
+            }
+            let denominator = m_norm * x_norm + self.b_norm[j];
+            let eta_j = if !(r_norm.is_finite() && denominator.is_finite()) {
+                f64::INFINITY
+            } else if denominator > 0.0 {
+                r_norm / denominator
+            } else if r_norm == 0.0 {
+                0.0
+            } else {
+                f64::INFINITY
+            };
+            // Not f64::max, which would drop a NaN.
+            if eta_j.is_nan() || eta_j > eta {
+                eta = eta_j;
+            }
+        }
+        (r, eta)
     }
 }
 
@@ -118,7 +142,7 @@ mod tests {
         });
         let bc = Mat::from_fn(30, 2, |i, j| c64::new(b[(i, j)], 0.0));
         let x = m.partial_piv_lu().solve(&bc);
-        let eta = BackwardCheck::new(&a, &b).backward_error(omega, &x);
+        let eta = BackwardCheck::new(&a, &b).residual(omega, &x).1;
         assert!(eta < 1e-14, "η = {eta:e}");
     }
 
@@ -129,7 +153,7 @@ mod tests {
         // r = −δ e_1 and η = δ / (‖M‖ ‖x‖ + ‖b‖) = δ / (2 + δ), to 1e-14 relative.
         let (a, b) = example(6);
         let check = BackwardCheck::new(&a, &b);
-        assert_eq!(check.backward_error(1.0, &Mat::zeros(6, 2)), 1.0);
+        assert_eq!(check.residual(1.0, &Mat::zeros(6, 2)).1, 1.0);
 
         let a = Mat::from_fn(3, 3, |i, j| if i == j { -2.0 } else { 0.0 });
         let b = Mat::from_fn(3, 1, |i, _| if i == 0 { 1.0 } else { 0.0 });
@@ -139,7 +163,7 @@ mod tests {
         let x = Mat::from_fn(3, 1, |i, _| {
             c64::new(if i == 0 { (1.0 + delta) * 0.5 } else { 0.0 }, 0.0)
         });
-        let eta = BackwardCheck::new(&a, &b).backward_error(omega, &x);
+        let eta = BackwardCheck::new(&a, &b).residual(omega, &x).1;
         let want = delta / (2.0 + delta);
         assert!(
             (eta - want).abs() <= 1e-14 * want,

@@ -1,16 +1,18 @@
 //! The reusable frequency-response evaluator: picks the cheapest method that
 //! is accurate for the model (modal, then Hessenberg, then dense LU), verifies
-//! it by its backward error in the original `A` and `B` (see
-//! [`crate::backward`]), and evaluates
+//! it by refinement in the original `A` and `B` (backward error and an
+//! estimated forward error, see [`crate::backward`]), and evaluates
 //! `G(jω) = C (jωI − A)⁻¹ B + D + jωE` at any frequency, optionally with
 //! ports closed by frequency-dependent impedances (see [`crate::ports`]).
 
+use std::cell::RefCell;
 use std::fmt;
 
 use faer::{c64, Mat};
 use hps_lti::{Signal, StateSpace};
 
 use crate::backward::BackwardCheck;
+use crate::condest::inverse_norm1_estimate_by;
 use crate::dense::DenseKernel;
 use crate::error::FrfError;
 use crate::grid::FrequencyGrid;
@@ -64,12 +66,14 @@ pub enum Rejection {
     /// The eigenvector matrix is too ill conditioned (1-norm condition
     /// estimate, columns scaled to unit length; infinite if singular).
     IllConditioned { condition: f64 },
-    /// At a check frequency (rad/s) the method's states had a backward error
-    /// above the tolerance, or its response disagreed with `C X + D + jωE`
-    /// of its own states (relative to `‖C‖‖X‖ + ‖D + jωE‖`), both -.
+    /// At a check frequency (rad/s) the method's estimated forward error
+    /// exceeded what is accepted there, or its states' backward error was too
+    /// large for that estimate, or its response disagreed with `C X + D + jωE`
+    /// of its own states (see [`Verification`]), all -.
     Inaccurate {
         omega: f64,
         backward_error: f64,
+        forward_error: f64,
         output_discrepancy: f64,
     },
 }
@@ -88,14 +92,20 @@ pub struct Verification {
     pub checked_omega: Vec<f64>,
     /// Largest normwise backward error there of the method's states
     /// `X ≈ (jωI − A)⁻¹ B`, per input column in the ∞-norm (see
-    /// [`crate::backward`]): the response is the exact one of a model whose
-    /// `jωI − A` and `B` are perturbed by this much, relatively, -. Its
-    /// forward error is at most about `κ(jωI − A)` times this, as for any
-    /// backward-stable solve. A check passes if it is below the tolerance.
+    /// [`crate::backward`]): the states are the exact ones of a model whose
+    /// `jωI − A` and `B` are perturbed by this much, relatively, -. A check
+    /// needs it below 1e-8, where the forward estimate below is first order.
     pub max_backward_error: f64,
+    /// Largest estimated forward error of `G` there: `‖C δ‖_F` of the
+    /// refinement correction `δ = (jωI − A)⁻¹ r` that the method computes from
+    /// its own residual `r`, relative to `‖G‖`, or to 1e-6 `(‖C‖‖X‖ +
+    /// ‖D + jωE‖)` where `G` is smaller than that, -. A check passes if it is
+    /// below the tolerance, or below `κ₁(jωI − A) ε` relative to that scale
+    /// (`κ₁` estimated with the method's own solves), which no method beats.
+    pub max_forward_error: f64,
     /// Largest discrepancy there between the method's response and
     /// `C X + D + jωE` of its own states (Frobenius norm, relative to
-    /// `‖C‖‖X‖ + ‖D + jωE‖`), -; also checked against the tolerance.
+    /// `‖C‖‖X‖ + ‖D + jωE‖`), -; checked against the tolerance.
     pub max_output_discrepancy: f64,
     /// 1-norm condition estimate of the eigenvector matrix (unit columns),
     /// if the eigendecomposition was computed, -.
@@ -113,8 +123,9 @@ pub struct Verification {
 }
 
 /// Settings of the method choice. Defaults: start with the modal method,
-/// accept eigenvector condition estimates up to 1e6, require a backward error
-/// of at most 1e-10 at the checks, check at up to 4 lightly damped poles.
+/// accept eigenvector condition estimates up to 1e6, require an estimated
+/// forward error of at most 1e-10 at the checks (or what rounding leaves),
+/// check at up to 4 lightly damped poles.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrfOptions {
     /// The first method tried; the fallbacks follow (modal → Hessenberg →
@@ -124,8 +135,8 @@ pub struct FrfOptions {
     /// for the modal method, -. Default 1e6 (the modal error grows like this
     /// times the rounding unit).
     pub modal_condition_limit: f64,
-    /// Largest accepted backward error (and output discrepancy) at the
-    /// check frequencies, -. Default 1e-10.
+    /// Largest accepted forward error estimate (and output discrepancy) at
+    /// the check frequencies, -. Default 1e-10.
     pub tolerance: f64,
     /// How many of the least damped poles get a check at their damped
     /// frequency (each check costs O(n²·m)). Default 4.
@@ -403,6 +414,7 @@ impl FrfEvaluator {
             method,
             checked_omega: Vec::new(),
             max_backward_error: 0.0,
+            max_forward_error: 0.0,
             max_output_discrepancy: 0.0,
             eigenvector_condition: condition,
             rejected,
@@ -428,6 +440,7 @@ impl FrfEvaluator {
             options.first_method
         };
         let backward = BackwardCheck::new(model.a(), model.b());
+        let b_complex = Mat::from_fn(n, m, |i, j| c64::new(model.b()[(i, j)], 0.0));
         let mut method = Some(first);
         let mut scratch = FrfScratch::default();
         while let Some(candidate) = method {
@@ -441,7 +454,7 @@ impl FrfEvaluator {
                     Some(e) => match ModalKernel::new(model, e, options.modal_condition_limit) {
                         Ok((k, c, basis)) => {
                             condition = Some(c);
-                            (Kernel::Modal(k), Basis::Modal(basis))
+                            (Kernel::Modal(k), Basis::Modal(Box::new(basis)))
                         }
                         Err(ModalFailure::IllConditioned(c)) => {
                             condition = Some(c);
@@ -462,51 +475,86 @@ impl FrfEvaluator {
                 }
             };
             ev.kernel = kernel;
-            let (mut max_backward_error, mut max_output_discrepancy) = (0.0_f64, 0.0_f64);
+            let (mut max_backward_error, mut max_forward_error) = (0.0_f64, 0.0_f64);
+            let mut max_output_discrepancy = 0.0_f64;
             let mut checked_omega = Vec::with_capacity(checks.len());
             let mut failed = None;
             for &omega in &checks {
-                let x = match (&basis, &ev.kernel) {
-                    (Basis::Modal(b), _) => Some(b.states(omega)),
+                // The candidate's own solves of (jωI − A) X = R and of
+                // (jωI − A)ᴴ X = R.
+                let hs = RefCell::new(HessenbergScratch::default());
+                let solve = |r: &Mat<c64>, adjoint: bool| match (&basis, &ev.kernel) {
+                    (Basis::Modal(b), _) if adjoint => Some(b.solve_adjoint_any(omega, r)),
+                    (Basis::Modal(b), _) => Some(b.solve_any(omega, r)),
                     (Basis::Hessenberg(q), Kernel::Hessenberg(k)) => {
-                        k.states(q, omega, &mut scratch.hessenberg)
+                        k.solve_any(q, omega, r, adjoint, &mut hs.borrow_mut())
                     }
                     _ => unreachable!("a Hessenberg basis belongs to a Hessenberg kernel"),
                 };
-                let response = ev.eval_into(omega, &mut scratch);
-                let finite = |x: &Mat<c64>| {
-                    (0..x.ncols()).all(|j| {
-                        (0..x.nrows()).all(|i| x[(i, j)].re.is_finite() && x[(i, j)].im.is_finite())
-                    })
+                let x = match &basis {
+                    Basis::Modal(b) => Some(b.states(omega)),
+                    Basis::Hessenberg(_) => solve(&b_complex, false),
                 };
-                let usable = x.as_ref().is_some_and(finite) && response.is_ok();
+                let response = ev.eval_into(omega, &mut scratch);
+                let usable = x.as_ref().is_some_and(all_finite) && response.is_ok();
                 // A check frequency where jωI − A is singular (a pole on the
                 // axis) has no response to check: the dense LU says which.
                 if !usable && dense.solve(omega).is_none() {
                     continue;
                 }
-                let (backward_error, output_discrepancy) = match (x, usable) {
+                let outcome = match (x, usable) {
                     (Some(x), true) => {
+                        let (r, backward_error) = backward.residual(omega, &x);
+                        let scale = dense.c_norm() * x.norm_l2() + ev.feedthrough_norm(omega);
+                        let g_norm = frobenius(&scratch.g);
+                        let denominator = g_norm.max(CANCELLATION_FLOOR * scale);
+                        // ‖C δ‖ of the refinement corrections from the residual
+                        // and from a rounding-sized one.
+                        let mut cd = vec![c64::new(0.0, 0.0); p * m];
+                        let mut output_norm = |d: Option<Mat<c64>>| match d {
+                            Some(d) if all_finite(&d) => {
+                                dense.output(&d, &mut cd);
+                                frobenius(&cd)
+                            }
+                            _ => f64::INFINITY,
+                        };
+                        let correction = output_norm(solve(&r, false));
+                        // κ₁(jωI − A), by the candidate's solves (Hager).
+                        let in_place = |adjoint: bool| {
+                            move |z: &mut Mat<c64>| {
+                                *z = solve(z, adjoint).unwrap_or_else(|| {
+                                    Mat::from_fn(n, 1, |_, _| c64::new(f64::NAN, 0.0))
+                                });
+                            }
+                        };
+                        let condition = backward.matrix_norm1(omega)
+                            * inverse_norm1_estimate_by(n, in_place(false), in_place(true));
                         let mut cx = vec![c64::new(0.0, 0.0); p * m];
                         dense.output(&x, &mut cx);
                         ev.add_feedthrough(omega, &mut cx);
-                        let scale = dense.c_norm() * x.norm_l2() + ev.feedthrough_norm(omega);
-                        (
-                            backward.backward_error(omega, &x),
-                            normwise_discrepancy(&scratch.g, &cx, scale),
-                        )
+                        Check {
+                            backward_error,
+                            forward_error: ratio(correction, denominator),
+                            // Any backward-stable solve is only good to about
+                            // κ ε ‖C‖‖X‖ (NaN from a failed estimate refuses).
+                            allowed: options
+                                .tolerance
+                                .max(condition * f64::EPSILON * ratio(scale, denominator)),
+                            output_discrepancy: ratio(frobenius_diff(&scratch.g, &cx), scale),
+                        }
                     }
-                    _ => (f64::INFINITY, f64::INFINITY),
+                    _ => Check::failed(),
                 };
                 checked_omega.push(omega);
-                max_backward_error = max_backward_error.max(backward_error);
-                max_output_discrepancy = max_output_discrepancy.max(output_discrepancy);
-                let within = |e: f64| e <= options.tolerance;
-                if !(within(backward_error) && within(output_discrepancy)) {
+                max_backward_error = max_backward_error.max(outcome.backward_error);
+                max_forward_error = max_forward_error.max(outcome.forward_error);
+                max_output_discrepancy = max_output_discrepancy.max(outcome.output_discrepancy);
+                if !outcome.passes(options.tolerance) {
                     failed = Some(Rejection::Inaccurate {
                         omega,
-                        backward_error,
-                        output_discrepancy,
+                        backward_error: outcome.backward_error,
+                        forward_error: outcome.forward_error,
+                        output_discrepancy: outcome.output_discrepancy,
                     });
                     break;
                 }
@@ -516,6 +564,7 @@ impl FrfEvaluator {
                     method: candidate,
                     checked_omega,
                     max_backward_error,
+                    max_forward_error,
                     max_output_discrepancy,
                     eigenvector_condition: condition,
                     rejected,
@@ -662,29 +711,78 @@ impl FrfEvaluator {
     }
 }
 
-/// What a candidate kernel's states at a check frequency are computed from.
-enum Basis {
-    /// The eigenbasis of the modal kernel.
-    Modal(ModalStates),
-    /// The `Q` of the Hessenberg kernel's `A = Q H Qᵀ`.
-    Hessenberg(Mat<f64>),
+/// Below this fraction of the natural scale `‖C‖‖X‖ + ‖D + jωE‖`, a response
+/// is compared absolutely rather than relatively (it is a near-cancellation,
+/// e.g. a transmission zero or a connected tandem's zero DC gain, where no
+/// method has relative accuracy).
+const CANCELLATION_FLOOR: f64 = 1e-6;
+
+/// The refinement's error estimate is first order in the residual: it is
+/// trusted only where the backward error is at most this.
+const FIRST_ORDER_BACKWARD_ERROR: f64 = 1e-8;
+
+/// The outcome of one check frequency.
+struct Check {
+    backward_error: f64,
+    /// `‖C δ‖ / max(‖G‖, floor · scale)`, δ the refinement correction.
+    forward_error: f64,
+    /// The largest accepted forward error here.
+    allowed: f64,
+    output_discrepancy: f64,
 }
 
-/// `‖got − want‖_F / scale` (0 if both are zero at zero scale).
-fn normwise_discrepancy(got: &[c64], want: &[c64], scale: f64) -> f64 {
-    let diff = got
-        .iter()
-        .zip(want)
-        .map(|(a, b)| (a - b).norm_sqr())
-        .sum::<f64>()
-        .sqrt();
-    if scale > 0.0 {
-        diff / scale
-    } else if diff == 0.0 {
+impl Check {
+    fn failed() -> Check {
+        Check {
+            backward_error: f64::INFINITY,
+            forward_error: f64::INFINITY,
+            allowed: 0.0,
+            output_discrepancy: f64::INFINITY,
+        }
+    }
+
+    /// NaN fails every comparison.
+    fn passes(&self, tolerance: f64) -> bool {
+        self.backward_error <= FIRST_ORDER_BACKWARD_ERROR
+            && self.forward_error <= self.allowed
+            && self.output_discrepancy <= tolerance
+    }
+}
+
+/// `a / b`, 0 for 0 / 0, infinite for a positive `a` over 0.
+fn ratio(a: f64, b: f64) -> f64 {
+    if b > 0.0 {
+        a / b
+    } else if a == 0.0 {
         0.0
     } else {
         f64::INFINITY
     }
+}
+
+fn frobenius(x: &[c64]) -> f64 {
+    x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt()
+}
+
+fn frobenius_diff(a: &[c64], b: &[c64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).norm_sqr())
+        .sum::<f64>()
+        .sqrt()
+}
+
+fn all_finite(x: &Mat<c64>) -> bool {
+    (0..x.ncols())
+        .all(|j| (0..x.nrows()).all(|i| x[(i, j)].re.is_finite() && x[(i, j)].im.is_finite()))
+}
+
+/// What a candidate kernel's states at a check frequency are computed from.
+enum Basis {
+    /// The eigenbasis of the modal kernel.
+    Modal(Box<ModalStates>),
+    /// The `Q` of the Hessenberg kernel's `A = Q H Qᵀ`.
+    Hessenberg(Mat<f64>),
 }
 
 /// The frequencies (rad/s) at which a method is checked: with a grid, its two

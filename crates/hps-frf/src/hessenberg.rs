@@ -119,7 +119,9 @@ impl HessenbergKernel {
     /// `C (jωI − A)⁻¹ B` at `omega` (rad/s) into `out` (p × m, row-major).
     /// Returns `false` if `jωI − H` is exactly singular or the result overflows.
     pub(crate) fn eval(&self, omega: f64, out: &mut [c64], s: &mut HessenbergScratch) -> bool {
-        if !self.solve(omega, s) {
+        s.y.clear();
+        s.y.extend(self.qt_b.iter().map(|&x| c64::new(x, 0.0)));
+        if !self.solve(omega, self.m, s) {
             return false;
         }
         let (n, m, p) = (self.n, self.m, self.p);
@@ -139,36 +141,79 @@ impl HessenbergKernel {
             .all(|z| z.re.is_finite() && z.im.is_finite())
     }
 
-    /// The states `X = Q Y = (jωI − A)⁻¹ B` (n × m) at `omega` (rad/s), with
-    /// the `q` returned by [`HessenbergKernel::new`]; `None` if `jωI − H` is
-    /// exactly singular.
-    pub(crate) fn states(
+    /// `(jωI − A)⁻¹ R = Q (jωI − H)⁻¹ Qᵀ R`, or with `adjoint` the
+    /// `(jωI − A)⁻ᴴ R = Q (jωI − H)⁻ᴴ Qᵀ R`, for any n × k `R` at `omega`
+    /// (rad/s), with the `q` returned by [`HessenbergKernel::new`]; `None` if
+    /// `jωI − H` is exactly singular.
+    pub(crate) fn solve_any(
         &self,
         q: &Mat<f64>,
         omega: f64,
+        r: &Mat<c64>,
+        adjoint: bool,
         s: &mut HessenbergScratch,
     ) -> Option<Mat<c64>> {
-        if !self.solve(omega, s) {
+        let (n, k) = (self.n, r.ncols());
+        let part = |f: fn(c64) -> f64| Mat::from_fn(n, k, |i, j| f(r[(i, j)]));
+        let (qr, qi) = (
+            q.transpose() * part(|z| z.re),
+            q.transpose() * part(|z| z.im),
+        );
+        // (jωI − H)ᴴ is lower Hessenberg; with rows and columns reversed
+        // (J, the reversal) it is upper Hessenberg again:
+        // (jωI − H)ᴴ Z = Y ⇔ (J (jωI − H)ᴴ J) (J Z) = J Y.
+        let row = |i: usize| if adjoint { n - 1 - i } else { i };
+        s.y.clear();
+        s.y.extend((0..n * k).map(|e| {
+            let (i, j) = (row(e / k), e % k);
+            c64::new(qr[(i, j)], qi[(i, j)])
+        }));
+        let solved = if adjoint {
+            self.solve_reversed_adjoint(omega, k, s)
+        } else {
+            self.solve(omega, k, s)
+        };
+        if !solved {
             return None;
         }
-        let (n, m) = (self.n, self.m);
-        let yr = Mat::from_fn(n, m, |i, j| s.y[i * m + j].re);
-        let yi = Mat::from_fn(n, m, |i, j| s.y[i * m + j].im);
+        let yr = Mat::from_fn(n, k, |i, j| s.y[row(i) * k + j].re);
+        let yi = Mat::from_fn(n, k, |i, j| s.y[row(i) * k + j].im);
         let (xr, xi) = (q * &yr, q * &yi);
-        Some(Mat::from_fn(n, m, |i, j| c64::new(xr[(i, j)], xi[(i, j)])))
+        Some(Mat::from_fn(n, k, |i, j| c64::new(xr[(i, j)], xi[(i, j)])))
     }
 
-    /// `Y = (jωI − H)⁻¹ Qᵀ B` into `s.y` (n × m, row-major); `false` if
-    /// `jωI − H` is exactly singular.
-    fn solve(&self, omega: f64, s: &mut HessenbergScratch) -> bool {
-        let (n, m) = (self.n, self.m);
+    /// `Y = (jωI − H)⁻¹ Y` in place in `s.y` (n × `m` right-hand sides,
+    /// row-major); `false` if `jωI − H` is exactly singular.
+    fn solve(&self, omega: f64, m: usize, s: &mut HessenbergScratch) -> bool {
+        let n = self.n;
         s.w.clear();
         s.w.extend(self.h.iter().map(|&x| c64::new(-x, 0.0)));
         for i in 0..n {
             s.w[self.row_start[i] + i - lo(i)].im += omega;
         }
-        s.y.clear();
-        s.y.extend(self.qt_b.iter().map(|&x| c64::new(x, 0.0)));
+        self.eliminate(m, s)
+    }
+
+    /// `Y = G⁻¹ Y` in place in `s.y` for `G = J (jωI − H)ᴴ J`, upper
+    /// Hessenberg: `G[i][j] = conj((jωI − H)[n−1−j][n−1−i])`.
+    fn solve_reversed_adjoint(&self, omega: f64, m: usize, s: &mut HessenbergScratch) -> bool {
+        let n = self.n;
+        s.w.clear();
+        for i in 0..n {
+            for j in lo(i)..n {
+                let (r, c) = (n - 1 - j, n - 1 - i);
+                let h = self.h[self.row_start[r] + c - lo(r)];
+                s.w.push(c64::new(-h, if r == c { -omega } else { 0.0 }));
+            }
+        }
+        self.eliminate(m, s)
+    }
+
+    /// The LU elimination with partial pivoting of the packed upper
+    /// Hessenberg `s.w` (rows as in `row_start`), applied to `s.y` (n × m,
+    /// row-major) in place; `false` if it is exactly singular.
+    fn eliminate(&self, m: usize, s: &mut HessenbergScratch) -> bool {
+        let n = self.n;
         let (w, y) = (&mut s.w, &mut s.y);
 
         // Forward elimination: one subdiagonal entry per column, with a row

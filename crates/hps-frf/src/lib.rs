@@ -16,14 +16,18 @@
 //!
 //! The chosen method is verified at a handful of frequencies (grid ends and
 //! middle, and the grid points nearest to the four least damped poles) by
-//! putting its states `X ≈ (jωI − A)⁻¹ B` back into the original `A` and `B`:
-//! the next method is taken if their normwise backward error exceeds 1e-10
-//! (the dense and Hessenberg LUs have a few rounding units; a modal sum over
-//! a nearly defective eigenbasis has far more), or if its response differs
-//! from `C X + D + jωE` by more than 1e-10 of `‖C‖‖X‖ + ‖D + jωE‖`. Each
-//! check costs O(n²·m), where a dense reference solve would cost O(n³). The
-//! result records the method used and what was checked
-//! ([`FrequencyResponse::method`], [`FrequencyResponse::verification`]).
+//! one step of iterative refinement in the original `A` and `B`: its states
+//! `X ≈ (jωI − A)⁻¹ B` give the residual `r`, the method's own solve of `r`
+//! the correction `δ`, and `‖C δ‖` estimates the error of `G`. The next
+//! method is taken if that exceeds 1e-10 relative (to `‖G‖`, or to 1e-6 of
+//! `‖C‖‖X‖ + ‖D + jωE‖` where `G` cancels) and also exceeds `κ₁(jωI − A) ε`
+//! relative to that scale (what any backward-stable method leaves; `κ₁` by
+//! Hager's estimator with the method's own solves), if the states' backward
+//! error exceeds 1e-8 (where the estimate is first order), or if its
+//! response differs from `C X + D + jωE`. Each check costs O(n²·m), where a
+//! dense reference solve would cost O(n³). The result records the method
+//! used and what was checked ([`FrequencyResponse::method`],
+//! [`FrequencyResponse::verification`]).
 //!
 //! Non-rational parts of a model (a conductor's frequency-dependent friction)
 //! are closed around the rational kernel at ports: [`PortClosure`] lists

@@ -8,7 +8,7 @@
 //! `(α s + β) / ((s − λ)(s − λ̄))` with `α = 2 Re R`, `β = −2 Re(R λ̄)`, which
 //! halves the work.
 
-use faer::linalg::solvers::{Eigen, Solve};
+use faer::linalg::solvers::{Eigen, PartialPivLu, Solve};
 use faer::{c64, Mat};
 use hps_lti::StateSpace;
 
@@ -50,17 +50,96 @@ pub(crate) struct ModalStates {
     /// `W B = V⁻¹ B`, n × m.
     wb: Mat<c64>,
     lambda: Vec<c64>,
+    /// The factors that apply `V⁻¹`.
+    inverse: Inverse,
 }
 
 impl ModalStates {
     /// `X = (jωI − A)⁻¹ B` (n × m) as the modal method has it at `omega` (rad/s).
     pub(crate) fn states(&self, omega: f64) -> Mat<c64> {
+        self.through_modes(omega, &self.wb)
+    }
+
+    /// `(jωI − A)⁻¹ R = V (jωI − Λ)⁻¹ V⁻¹ R` for any n × k `R`, as the modal
+    /// method would solve it at `omega` (rad/s).
+    pub(crate) fn solve_any(&self, omega: f64, r: &Mat<c64>) -> Mat<c64> {
+        self.through_modes(omega, &self.inverse.apply(r))
+    }
+
+    /// `(jωI − A)⁻ᴴ R = V⁻ᴴ (jωI − Λ)⁻ᴴ Vᴴ R` for any n × k `R` at `omega`
+    /// (rad/s).
+    pub(crate) fn solve_adjoint_any(&self, omega: f64, r: &Mat<c64>) -> Mat<c64> {
         let jw = c64::new(0.0, omega);
-        let scaled = Mat::from_fn(self.wb.nrows(), self.wb.ncols(), |k, j| {
-            self.wb[(k, j)] / (jw - self.lambda[k])
+        let vr = self.v.adjoint() * r;
+        let scaled = Mat::from_fn(vr.nrows(), vr.ncols(), |k, j| {
+            vr[(k, j)] / (jw - self.lambda[k]).conj()
+        });
+        self.inverse.apply_adjoint(&scaled)
+    }
+
+    /// `V (jωI − Λ)⁻¹ Y` for modal coordinates `Y`.
+    fn through_modes(&self, omega: f64, y: &Mat<c64>) -> Mat<c64> {
+        let jw = c64::new(0.0, omega);
+        let scaled = Mat::from_fn(y.nrows(), y.ncols(), |k, j| {
+            y[(k, j)] / (jw - self.lambda[k])
         });
         &self.v * &scaled
     }
+}
+
+/// `V⁻¹` as LU factors: of the real form (with its `T`) or of `V` itself.
+enum Inverse {
+    Real(RealForm, PartialPivLu<f64>),
+    Complex(PartialPivLu<c64>),
+}
+
+impl Inverse {
+    /// `V⁻¹ R` for an n × k `R`.
+    fn apply(&self, r: &Mat<c64>) -> Mat<c64> {
+        match self {
+            Inverse::Complex(lu) => lu.solve(r),
+            Inverse::Real(form, lu) => {
+                let mut out = real_solve_by_parts(lu, r, false);
+                form.apply_t_adjoint_columns(&mut out);
+                out
+            }
+        }
+    }
+
+    /// `V⁻ᴴ R` for an n × k `R` (`V⁻ᴴ = V_r⁻ᵀ T` in the real form).
+    fn apply_adjoint(&self, r: &Mat<c64>) -> Mat<c64> {
+        match self {
+            Inverse::Complex(lu) => {
+                let mut out = r.clone();
+                lu.solve_adjoint_in_place(&mut out);
+                out
+            }
+            Inverse::Real(form, lu) => {
+                let mut t = r.clone();
+                form.apply_t_columns(&mut t);
+                real_solve_by_parts(lu, &t, true)
+            }
+        }
+    }
+}
+
+/// `M⁻¹ R` (or `M⁻ᵀ R`) for a real `M` given by its LU and a complex
+/// n × k `R`, solving its real and imaginary parts together.
+fn real_solve_by_parts(lu: &PartialPivLu<f64>, r: &Mat<c64>, transpose: bool) -> Mat<c64> {
+    let (n, k) = (r.nrows(), r.ncols());
+    let mut parts = Mat::from_fn(n, 2 * k, |i, j| {
+        if j < k {
+            r[(i, j)].re
+        } else {
+            r[(i, j - k)].im
+        }
+    });
+    if transpose {
+        lu.solve_transpose_in_place(&mut parts);
+    } else {
+        lu.solve_in_place(&mut parts);
+    }
+    Mat::from_fn(n, k, |i, j| c64::new(parts[(i, j)], parts[(i, j + k)]))
 }
 
 /// The unit-column eigenvector matrix of a real `A` as a real matrix:
@@ -129,65 +208,49 @@ impl RealForm {
         }
     }
 
-    /// The 1-norm condition estimate of `V` (given, unit columns) and
-    /// `W B = V⁻¹ B`.
-    fn condition_and_solve(&self, v: &Mat<c64>, b: &Mat<f64>) -> (f64, Mat<c64>) {
+    /// `x ← Tᴴ x` for each column of `x` (n × k, rows indexed by mode).
+    fn apply_t_adjoint_columns(&self, x: &mut Mat<c64>) {
+        self.by_columns(x, Self::apply_t_adjoint);
+    }
+
+    /// `x ← T x` for each column of `x` (n × k, rows indexed by mode).
+    fn apply_t_columns(&self, x: &mut Mat<c64>) {
+        self.by_columns(x, Self::apply_t);
+    }
+
+    fn by_columns(&self, x: &mut Mat<c64>, f: fn(&Self, &mut [c64])) {
+        let mut col = vec![c64::new(0.0, 0.0); x.nrows()];
+        for j in 0..x.ncols() {
+            for (i, c) in col.iter_mut().enumerate() {
+                *c = x[(i, j)];
+            }
+            f(self, &mut col);
+            for (i, c) in col.iter().enumerate() {
+                x[(i, j)] = *c;
+            }
+        }
+    }
+
+    /// The 1-norm condition estimate of `V` (given, unit columns),
+    /// `W B = V⁻¹ B` and the factors for more solves.
+    fn condition_and_solve(self, v: &Mat<c64>, b: &Mat<f64>) -> (f64, Mat<c64>, Inverse) {
         let n = self.vr.nrows();
         let lu = self.vr.partial_piv_lu();
         // A complex right-hand side as its real and imaginary columns.
-        let by_parts = |x: &mut Mat<c64>, transpose: bool| {
-            let mut parts = Mat::from_fn(
-                n,
-                2,
-                |i, j| {
-                    if j == 0 {
-                        x[(i, 0)].re
-                    } else {
-                        x[(i, 0)].im
-                    }
-                },
-            );
-            if transpose {
-                lu.solve_transpose_in_place(&mut parts);
-            } else {
-                lu.solve_in_place(&mut parts);
-            }
-            for i in 0..n {
-                x[(i, 0)] = c64::new(parts[(i, 0)], parts[(i, 1)]);
-            }
-        };
-        let column = |x: &mut Mat<c64>| -> Vec<c64> { (0..n).map(|i| x[(i, 0)]).collect() };
         let solve = |x: &mut Mat<c64>| {
-            by_parts(x, false);
-            let mut y = column(x);
-            self.apply_t_adjoint(&mut y);
-            for (i, y) in y.into_iter().enumerate() {
-                x[(i, 0)] = y;
-            }
+            *x = real_solve_by_parts(&lu, x, false);
+            self.apply_t_adjoint_columns(x);
         };
         // V⁻ᴴ = V_r⁻ᵀ T (V_r is real).
         let solve_adjoint = |z: &mut Mat<c64>| {
-            let mut y = column(z);
-            self.apply_t(&mut y);
-            for (i, y) in y.into_iter().enumerate() {
-                z[(i, 0)] = y;
-            }
-            by_parts(z, true);
+            self.apply_t_columns(z);
+            *z = real_solve_by_parts(&lu, z, true);
         };
         let condition = norm1(v.as_ref()) * inverse_norm1_estimate_by(n, solve, solve_adjoint);
         let y = lu.solve(b);
         let mut wb = Mat::from_fn(n, b.ncols(), |i, j| c64::new(y[(i, j)], 0.0));
-        let mut col = vec![c64::new(0.0, 0.0); n];
-        for j in 0..b.ncols() {
-            for (i, c) in col.iter_mut().enumerate() {
-                *c = wb[(i, j)];
-            }
-            self.apply_t_adjoint(&mut col);
-            for (i, c) in col.iter().enumerate() {
-                wb[(i, j)] = *c;
-            }
-        }
-        (condition, wb)
+        self.apply_t_adjoint_columns(&mut wb);
+        (condition, wb, Inverse::Real(self, lu))
     }
 }
 
@@ -223,13 +286,14 @@ impl ModalKernel {
             }
         });
         let lambda: Vec<c64> = (0..n).map(|k| eig.S()[k]).collect();
-        let (condition, wb) = match RealForm::of(&lambda, &v) {
+        let (condition, wb, inverse) = match RealForm::of(&lambda, &v) {
             Some(real) => real.condition_and_solve(&v, model.b()),
             None => {
                 let lu = v.partial_piv_lu();
                 let condition = norm1(v.as_ref()) * inverse_norm1_estimate(&lu, n);
                 let b = Mat::from_fn(n, m, |i, j| c64::new(model.b()[(i, j)], 0.0));
-                (condition, lu.solve(&b))
+                let wb = lu.solve(&b);
+                (condition, wb, Inverse::Complex(lu))
             }
         };
         if !(condition.is_finite() && condition <= condition_limit) {
@@ -278,7 +342,13 @@ impl ModalKernel {
         if !all.iter().all(|x| x.iter().all(|v| v.is_finite())) {
             return Err(ModalFailure::IllConditioned(f64::INFINITY));
         }
-        Ok((kernel, condition, ModalStates { v, wb, lambda }))
+        let states = ModalStates {
+            v,
+            wb,
+            lambda,
+            inverse,
+        };
+        Ok((kernel, condition, states))
     }
 
     /// `Σ_k R_k / (jω − λ_k)` at `omega` (rad/s), added to `out` (p × m,
@@ -377,7 +447,7 @@ mod tests {
             u[(i, j)] / norm
         });
         let real = RealForm::of(&lambda, &v).expect("faer returns a real form");
-        let (condition, wb) = real.condition_and_solve(&v, &b);
+        let (condition, wb, _) = real.condition_and_solve(&v, &b);
 
         let lu = v.partial_piv_lu();
         let want_condition = norm1(v.as_ref()) * inverse_norm1_estimate(&lu, n);

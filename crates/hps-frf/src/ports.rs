@@ -48,8 +48,8 @@
 //!
 //! # Accuracy
 //!
-//! The blocks are as accurate as the rational kernel (verified to a backward
-//! error of 1e-10 by default). The `k × k` solve is backward
+//! The blocks are as accurate as the rational kernel (verified to 1e-10
+//! relative, or to its conditioning, by default). The `k × k` solve is backward
 //! stable, so the closed response is accurate to about that error times the
 //! condition number of the loop, `(1 + ‖G_qw Δ‖₁) ‖(I + G_qw Δ)⁻¹‖₁` (at least
 //! the ordinary condition number of `I + G_qw Δ`; for one port the

@@ -149,14 +149,16 @@ fn verification_catches_a_bad_modal_result_the_condition_test_let_through() {
         .rejected
         .iter()
         .any(|(m, _)| *m == FrfMethod::Modal));
-    // The modal states were refused by their backward error (the defective
-    // eigenbasis gives states far from any nearby model's), and the method
-    // taken instead is backward stable: its backward error is within the
-    // default tolerance, 1e-10, and its response agrees with C X of its own
-    // states to that tolerance.
+    // The modal states were refused at a check (the defective eigenbasis
+    // gives states far from any nearby model's), and the method taken
+    // instead is backward stable: its backward error is within 1e-10, and
+    // its response agrees with C X of its own states to that tolerance.
     let v = r.verification();
-    assert!(v.rejected.iter().any(|(m, why)| *m == FrfMethod::Modal
-        && matches!(why, hps_frf::Rejection::Inaccurate { backward_error, .. } if *backward_error > 1e-10)));
+    assert!(v
+        .rejected
+        .iter()
+        .any(|(m, why)| *m == FrfMethod::Modal
+            && matches!(why, hps_frf::Rejection::Inaccurate { .. })));
     assert!(
         v.max_backward_error <= 1e-10 && v.max_output_discrepancy <= 1e-10,
         "{v:?}"
@@ -546,4 +548,91 @@ fn static_and_empty_models_do_not_panic() {
     let r = sweep(&no_inputs, &grid).unwrap();
     assert!(r.as_slice().is_empty());
     assert_eq!(r.method(), FrfMethod::Modal);
+}
+
+/// Uniform pseudo-random numbers in [−0.5, 0.5) (a 64-bit LCG).
+fn lcg(state: &mut u64) -> f64 {
+    *state = state
+        .wrapping_mul(6_364_136_223_846_793_005)
+        .wrapping_add(1_442_695_040_888_963_407);
+    (*state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+}
+
+#[test]
+fn a_cancelling_response_of_a_nearly_defective_pair_is_accurate_relative_to_itself() {
+    // Two resonators at 10 and 10 + 1e-4 rad/s (ζ = 1e-3) coupled into a
+    // nearly defective pair (κ(V) about 4e4, under the modal gate of 1e6),
+    // mixed by an orthogonal similarity; D and E cancel G at the grid's
+    // lowest point to 1e-6 of itself. A backward error of a few rounding
+    // units does not make such a G accurate relative to itself: the modal
+    // sum is off there by about 5e-6 (review of the backward-error check,
+    // 2026-12-15). Reference: the dense complex LU at that point, accurate
+    // to about κ(jωI − A) ε ‖C‖‖X‖ (1e-9 of the cancelled G here); the
+    // chosen method must agree with it to 1e-7 of G.
+    let (n, w0, zeta, delta) = (4, 10.0, 1e-3, 1e-4);
+    let block = |w: f64| [[-zeta * w, w], [-w, -zeta * w]];
+    let (r1, r2) = (block(w0), block(w0 + delta));
+    let mut t = Mat::<f64>::zeros(n, n);
+    for i in 0..2 {
+        for j in 0..2 {
+            t[(i, j)] = r1[i][j];
+            t[(i + 2, j + 2)] = r2[i][j];
+        }
+    }
+    t[(0, 2)] = 1.0;
+    t[(1, 3)] = 1.0;
+    let mut state = 0x1234_5678_9abc_def1_u64;
+    // An orthogonal Q by Gram–Schmidt of a random matrix.
+    let mut q = Mat::from_fn(n, n, |_, _| lcg(&mut state));
+    for j in 0..n {
+        for k in 0..j {
+            let d: f64 = (0..n).map(|i| q[(i, j)] * q[(i, k)]).sum();
+            for i in 0..n {
+                q[(i, j)] -= d * q[(i, k)];
+            }
+        }
+        let norm = (0..n).map(|i| q[(i, j)].powi(2)).sum::<f64>().sqrt();
+        for i in 0..n {
+            q[(i, j)] /= norm;
+        }
+    }
+    let a = &q * &t * q.transpose();
+    let b = Mat::from_fn(n, 1, |_, _| lcg(&mut state));
+    let c = Mat::from_fn(1, n, |_, _| lcg(&mut state));
+    let sig = |p: &str| {
+        (0..n)
+            .map(|i| hps_lti::Signal::new(format!("{p}{i}"), "-", ""))
+            .collect::<Vec<_>>()
+    };
+    let one = |name: &str| vec![hps_lti::Signal::new(name, "-", "")];
+    let bare = hps_lti::StateSpace::new(
+        a.clone(),
+        b.clone(),
+        c.clone(),
+        Mat::zeros(1, 1),
+        None,
+        sig("x"),
+        one("u"),
+        one("y"),
+    )
+    .unwrap();
+    let grid = FrequencyGrid::auto(&bare, 0.1, 10.0, 200).unwrap();
+    let w_low = grid.omega()[0];
+    let g0 = dense_reference(&bare, w_low)[(0, 0)];
+    let cancel = 1e-6;
+    let d = Mat::from_fn(1, 1, |_, _| -(1.0 - cancel) * g0.re);
+    let e = Mat::from_fn(1, 1, |_, _| -(1.0 - cancel) * g0.im / w_low);
+    let model =
+        hps_lti::StateSpace::new(a, b, c, d, Some(e), sig("x"), one("u"), one("y")).unwrap();
+    let ev = FrfEvaluator::for_grid(&model, &grid, &FrfOptions::default()).unwrap();
+    let mut g = Mat::zeros(1, 1);
+    ev.eval(w_low, &mut g).unwrap();
+    let want = dense_reference(&model, w_low)[(0, 0)];
+    let err = (g[(0, 0)] - want).norm() / want.norm();
+    assert!(
+        err <= 1e-7,
+        "relative error {err:e} of the cancelled G ({} method, {:?})",
+        ev.method(),
+        ev.verification()
+    );
 }

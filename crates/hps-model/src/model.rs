@@ -1062,9 +1062,9 @@ impl Model {
             q[k] = ws.guess[c];
         }
         // A reference flow: the largest piston of the network at 1 m/s, m³/s.
-        // 1e-13 of it (about 1e-15 m³/s) is far below what any analysis
-        // resolves (the integrator's volume tolerance is 1e-9 m times the
-        // piston area, reached by this flow only after 10⁴ s).
+        // A final Newton step of 1e-8 of it leaves an error of about 1e-16
+        // m³/s, far below what any analysis resolves (the integrator's volume
+        // tolerance is 1e-9 m times the piston area, about 1e-11 m³).
         let q_ref = comp
             .units
             .iter()
@@ -1114,16 +1114,18 @@ impl Model {
                 mem,
             );
             let step = &grad[..n];
-            // Near the root Newton converges quadratically and its step is the
-            // error: once it is below the tolerance, take it and stop. (A line
-            // search there compares potentials that differ by less than their
-            // rounding and would halve the step up to 60 times for nothing.)
-            // The tolerance is relative to the largest flow, or to `q_ref`
-            // where the flows are near zero: there the step stalls at its
-            // rounding floor (about 1e-17 m³/s) and never meets a tolerance
-            // relative to flows of 1e-9 m³/s.
-            let scale: f64 = q[..n].iter().map(|v| v.abs()).fold(q_ref, f64::max);
-            if step.iter().all(|s| s.abs() <= 1e-13 * scale) {
+            // Near the root Newton converges quadratically: after a full step
+            // of size s the error is about (H'/2H) s², below 1e-16 m³/s for
+            // s ≤ 1e-8 of the flow scale (H ≥ R_c, H' = 2K of the valves:
+            // K/R_c is about 1e4 s/m³). So a step that small is taken without
+            // a line search, and the solve stops. (A line search there
+            // compares potentials that differ by less than their rounding: it
+            // would halve the step many times, and leave it untaken.) The
+            // scale is the largest flow, or `q_ref` near rest, where the step
+            // stalls at its rounding floor (about 1e-17 m³/s) below any
+            // tolerance relative to flows of 1e-9 m³/s.
+            let scale: f64 = q[..n].iter().map(|v| v.abs()).fold(1e-12, f64::max);
+            if step.iter().all(|s| s.abs() <= 1e-8 * scale.max(q_ref)) {
                 for k in 0..n {
                     q[k] -= step[k];
                 }

@@ -423,11 +423,14 @@ fn algebraic_conductor_networks_satisfy_the_conductor_equations() {
             largest_flow = largest_flow.max(q.abs());
             let dp = ws.p1[cd.from] - ws.p1[cd.to];
             let r = cd.law.pressure_drop(q) - dp;
-            // Tolerance: 1e-9 of the static pressure (the solver stops at a
-            // step of 1e-13 of the flows, or near rest of 1e-13 of a piston's
-            // flow at 1 m/s, times slopes of up to about 1e12 Pa s/m³).
+            // Tolerance: 1e-11 of the static pressure (the solver takes its
+            // last Newton step once it is below 1e-8 of the flows, or near
+            // rest of a piston's flow at 1 m/s, leaving an error of order
+            // that step squared; a solver that stopped with that step untaken,
+            // as a line search that cannot resolve the potential's decrease
+            // does, leaves 5e-4 Pa, 1e-10 of the pressure, in the far state).
             assert!(
-                r.abs() <= 1e-9 * ws.p1[cd.from].abs(),
+                r.abs() <= 1e-11 * ws.p1[cd.from].abs(),
                 "{friction:?} conductor {}: residual {r:e} Pa of {dp:e}",
                 cd.name
             );

@@ -437,7 +437,7 @@ def state_space_frf(
     space at ``freqs_hz`` (Hz, positive, increasing), complex ``[output,
     input, frequency]``: the evaluator of ``hps frf --state-space`` (modal
     fast path when the eigenvectors are well conditioned, Hessenberg, dense
-    LU; the chosen one checked by its backward error in ``A`` and ``B``). ``A`` is n x n, ``B``
+    LU; the chosen one checked by iterative refinement in ``A`` and ``B``). ``A`` is n x n, ``B``
     n x m, ``C`` p x n, ``D`` and ``E`` p x m; an :class:`HpsError` names a
     matrix of the wrong shape or with a non-finite entry."""
     mats = {}
