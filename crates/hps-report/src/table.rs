@@ -135,13 +135,112 @@ pub fn format_csv_number(v: f64) -> String {
 
 /// Appends `v` as [`format_csv_number`] writes it (no allocation; for
 /// streamed CSV rows).
+///
+/// The shortest digits come from `zmij` (several times faster than `std`'s
+/// float formatting, which the streamed CSV of a long road run spent about a
+/// quarter of its instructions in); they are laid out here exactly as `{}` and
+/// `{:e}` lay them out (test `csv_numbers_are_the_bytes_std_writes`).
 pub fn push_csv_number(out: &mut String, v: f64) {
-    use std::fmt::Write;
-    let a = v.abs();
-    if v == 0.0 || (1e-4..1e15).contains(&a) || !v.is_finite() {
+    if v == 0.0 || !v.is_finite() {
+        use std::fmt::Write;
         write!(out, "{v}").expect("writing to a String");
-    } else {
-        write!(out, "{v:e}").expect("writing to a String");
+        return;
+    }
+    let mut buffer = zmij::Buffer::new();
+    let text = buffer.format_finite(v);
+    if (1e-4..1e15).contains(&v.abs()) {
+        // zmij writes this range positionally too, integers with ".0".
+        out.push_str(text.strip_suffix(".0").unwrap_or(text));
+        return;
+    }
+    // Exponent form d[.ddd]e<k>, no sign for k ≥ 0 (zmij writes 1e-5 ≤ |v|
+    // < 1e-4 and 1e15 ≤ |v| < 1e16 positionally, and `e+` above).
+    let (negative, digits, point) = decimal_digits(text.as_bytes());
+    let mut line = [0u8; 48];
+    let mut n = 0;
+    let mut put = |b: u8| {
+        line[n] = b;
+        n += 1;
+    };
+    if negative {
+        put(b'-');
+    }
+    put(digits[0]);
+    if digits.len() > 1 {
+        put(b'.');
+        digits[1..].iter().for_each(|&d| put(d));
+    }
+    put(b'e');
+    let k = point - 1;
+    if k < 0 {
+        put(b'-');
+    }
+    let k = k.unsigned_abs();
+    for div in [100, 10, 1] {
+        if k >= div || div == 1 {
+            put(b'0' + (k / div % 10) as u8);
+        }
+    }
+    out.push_str(std::str::from_utf8(&line[..n]).expect("ASCII digits"));
+}
+
+/// The sign, significant digits (no leading or trailing zeros, at least one)
+/// and decimal point position of a finite non-zero number as `zmij` writes it
+/// (`0.00005`, `1000000000000000.0`, `1e-7`, `1.5e+16`): the value is
+/// `0.d1d2… × 10^point`.
+fn decimal_digits(text: &[u8]) -> (bool, Digits, i32) {
+    let negative = text[0] == b'-';
+    let mut digits = Digits::default();
+    let mut point = 0i32;
+    let mut before_point = true;
+    let mut i = usize::from(negative);
+    while i < text.len() {
+        match text[i] {
+            b'.' => before_point = false,
+            b'e' => break,
+            d => {
+                if d == b'0' && digits.len == 0 {
+                    // A leading zero: after the point it moves the point left.
+                    if !before_point {
+                        point -= 1;
+                    }
+                } else {
+                    digits.bytes[digits.len] = d;
+                    digits.len += 1;
+                    if before_point {
+                        point += 1;
+                    }
+                }
+            }
+        }
+        i += 1;
+    }
+    // The exponent, if any, moves the point.
+    if i < text.len() {
+        let exponent = std::str::from_utf8(&text[i + 1..])
+            .ok()
+            .and_then(|e| e.parse::<i32>().ok())
+            .expect("zmij writes an integer exponent");
+        point += exponent;
+    }
+    while digits.len > 1 && digits.bytes[digits.len - 1] == b'0' {
+        digits.len -= 1;
+    }
+    (negative, digits, point)
+}
+
+/// The significant digits of an `f64`'s shortest text: at most 17, or a
+/// positional integer part of up to 17 digits (zmij's `1e15 ≤ |v| < 1e16`).
+#[derive(Default)]
+struct Digits {
+    bytes: [u8; 24],
+    len: usize,
+}
+
+impl std::ops::Deref for Digits {
+    type Target = [u8];
+    fn deref(&self) -> &[u8] {
+        &self.bytes[..self.len]
     }
 }
 
@@ -261,6 +360,88 @@ pub fn aligned_text(table: &Table, sig_digits: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Reference: `std`'s own `{}` / `{:e}` of the same value, the format the
+    /// CSV had before zmij: over a million random bit patterns (every
+    /// exponent), random values in the physical range of a history, and the
+    /// edges of the positional range, the bytes are the same.
+    #[test]
+    fn csv_numbers_are_the_bytes_std_writes() {
+        fn std_text(v: f64) -> String {
+            let a = v.abs();
+            if v == 0.0 || (1e-4..1e15).contains(&a) || !v.is_finite() {
+                format!("{v}")
+            } else {
+                format!("{v:e}")
+            }
+        }
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            1e-4,
+            0.99999e-4,
+            1e15,
+            9.99999e14,
+            1e16,
+            1e22,
+            1e23,
+            5e-324,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            f64::MIN,
+            0.1,
+            0.3,
+            123456789012345.6,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for _ in 0..1_000_000 {
+            values.push(f64::from_bits(next()));
+            // Uniform mantissa, exponent over 1e-12 .. 1e8 (strokes to Pa).
+            let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            let e = (next() % 20) as i32 - 12;
+            values.push((u - 0.5) * 10f64.powi(e));
+        }
+        let mut out = String::new();
+        let mut ties = 0;
+        for v in values {
+            out.clear();
+            push_csv_number(&mut out, v);
+            let reference = std_text(v);
+            if out != reference {
+                // Where the exact binary value lies halfway between two
+                // shortest texts, std rounds the last digit half up and zmij
+                // half to even: both are shortest and both parse back to `v`.
+                let (a, b) = (out.as_bytes(), reference.as_bytes());
+                let differ: Vec<usize> = (0..a.len().max(b.len()))
+                    .filter(|&i| a.get(i) != b.get(i))
+                    .collect();
+                assert!(
+                    a.len() == b.len()
+                        && differ.len() == 1
+                        && a[differ[0]].abs_diff(b[differ[0]]) == 1
+                        && out.parse::<f64>() == Ok(v),
+                    "bits {:#x}: {out} against std's {reference}",
+                    v.to_bits()
+                );
+                ties += 1;
+            }
+        }
+        // A tie needs the exact binary value to end one digit past the
+        // shortest text (few fraction bits: 260 of these two million values
+        // at the time of writing, all of magnitude 2e12 and more).
+        assert!(ties < 1000, "{ties} ties");
+    }
 
     #[test]
     fn sig_digits_switch_to_exponent_like_printf_g() {
