@@ -518,28 +518,36 @@ impl FrfEvaluator {
                             }
                             _ => f64::INFINITY,
                         };
-                        let correction = output_norm(solve(&r, false));
-                        // κ₁(jωI − A), by the candidate's solves (Hager).
-                        let in_place = |adjoint: bool| {
-                            move |z: &mut Mat<c64>| {
-                                *z = solve(z, adjoint).unwrap_or_else(|| {
-                                    Mat::from_fn(n, 1, |_, _| c64::new(f64::NAN, 0.0))
-                                });
-                            }
+                        let forward_error = ratio(output_norm(solve(&r, false)), denominator);
+                        // Any backward-stable solve is only good to about
+                        // κ ε ‖C‖‖X‖: above the tolerance, κ₁(jωI − A) by the
+                        // candidate's solves (Hager) says how much more is
+                        // allowed (NaN from a failed estimate refuses). Below
+                        // it the estimate could not change the outcome, and
+                        // is skipped (about 10 ms per check at n = 1000).
+                        let allowed = if forward_error <= options.tolerance {
+                            options.tolerance
+                        } else {
+                            let in_place = |adjoint: bool| {
+                                move |z: &mut Mat<c64>| {
+                                    *z = solve(z, adjoint).unwrap_or_else(|| {
+                                        Mat::from_fn(n, 1, |_, _| c64::new(f64::NAN, 0.0))
+                                    });
+                                }
+                            };
+                            let condition = backward.matrix_norm1(omega)
+                                * inverse_norm1_estimate_by(n, in_place(false), in_place(true));
+                            options
+                                .tolerance
+                                .max(condition * f64::EPSILON * ratio(scale, denominator))
                         };
-                        let condition = backward.matrix_norm1(omega)
-                            * inverse_norm1_estimate_by(n, in_place(false), in_place(true));
                         let mut cx = vec![c64::new(0.0, 0.0); p * m];
                         dense.output(&x, &mut cx);
                         ev.add_feedthrough(omega, &mut cx);
                         Check {
                             backward_error,
-                            forward_error: ratio(correction, denominator),
-                            // Any backward-stable solve is only good to about
-                            // κ ε ‖C‖‖X‖ (NaN from a failed estimate refuses).
-                            allowed: options
-                                .tolerance
-                                .max(condition * f64::EPSILON * ratio(scale, denominator)),
+                            forward_error,
+                            allowed,
                             output_discrepancy: ratio(frobenius_diff(&scratch.g, &cx), scale),
                         }
                     }

@@ -22,7 +22,8 @@
 //! method is taken if that exceeds 1e-10 relative (to `‖G‖`, or to 1e-6 of
 //! `‖C‖‖X‖ + ‖D + jωE‖` where `G` cancels) and also exceeds `κ₁(jωI − A) ε`
 //! relative to that scale (what any backward-stable method leaves; `κ₁` by
-//! Hager's estimator with the method's own solves), if the states' backward
+//! Hager's estimator with the method's own solves, estimated only where the
+//! first test fails), if the states' backward
 //! error exceeds 1e-8 (where the estimate is first order), or if its
 //! response differs from `C X + D + jωE`. Each check costs O(n²·m), where a
 //! dense reference solve would cost O(n³). The result records the method
