@@ -345,8 +345,6 @@ struct NetworkScratch {
     grad: Vec<f64>,
     /// Column-major n × n Newton matrix, factored in place.
     hess: Vec<f64>,
-    /// faer's scratch for the Cholesky factorisation.
-    stack: Vec<std::mem::MaybeUninit<u8>>,
 }
 
 impl NetworkScratch {
@@ -364,16 +362,41 @@ impl NetworkScratch {
                 v.resize(len, 0.0);
             }
         }
-        let bytes = faer::linalg::cholesky::llt::factor::cholesky_in_place_scratch::<f64>(
-            n,
-            faer::Par::Seq,
-            Default::default(),
-        )
-        .unaligned_bytes_required();
-        if self.stack.len() < bytes {
-            self.stack.resize(bytes, std::mem::MaybeUninit::new(0));
+    }
+}
+
+/// Solves `H x = b` in place for a symmetric positive definite column-major
+/// `n × n` matrix `H` (its lower triangle is read and overwritten by the
+/// Cholesky factor L, `H = L Lᵀ`); `false` if `H` is not positive definite.
+///
+/// A network's Newton matrix has one row per conductor of a connected group
+/// (2–4 in a tridem or a four-wheel network), solved at every right-hand
+/// side: faer's general factorisation spent about 400 instructions per
+/// call on its recursion and workspace at n = 2, more than the model's whole
+/// gas law (test `the_small_cholesky_solve_equals_faers`).
+fn cholesky_solve_in_place(h: &mut [f64], n: usize, b: &mut [f64]) -> bool {
+    for j in 0..n {
+        let d = h[j + n * j] - (0..j).map(|k| h[j + n * k].powi(2)).sum::<f64>();
+        // NaN fails too.
+        if d.is_nan() || d <= 0.0 {
+            return false;
+        }
+        let ljj = d.sqrt();
+        h[j + n * j] = ljj;
+        for i in j + 1..n {
+            let dot = (0..j).map(|k| h[i + n * k] * h[j + n * k]).sum::<f64>();
+            h[i + n * j] = (h[i + n * j] - dot) / ljj;
         }
     }
+    for i in 0..n {
+        let dot = (0..i).map(|k| h[i + n * k] * b[k]).sum::<f64>();
+        b[i] = (b[i] - dot) / h[i + n * i];
+    }
+    for i in (0..n).rev() {
+        let dot = (i + 1..n).map(|k| h[k + n * i] * b[k]).sum::<f64>();
+        b[i] = (b[i] - dot) / h[i + n * i];
+    }
+    true
 }
 
 /// The design point's geometry and loads: the wheel stations (one per axle
@@ -1029,7 +1052,6 @@ impl Model {
             pbase,
             grad,
             hess,
-            stack,
         } = &mut sc;
         for (k, &u) in comp.units.iter().enumerate() {
             pbase[k] = self.static_side_pressure(u, ws.p3_abs[u]);
@@ -1094,25 +1116,9 @@ impl Model {
                     }
                 }
             }
-            let mut h = faer::MatMut::from_column_major_slice_mut(&mut hess[..n * n], n, n);
-            let mem = faer::dyn_stack::MemStack::new(&mut stack[..]);
-            if faer::linalg::cholesky::llt::factor::cholesky_in_place(
-                h.as_mut(),
-                Default::default(),
-                faer::Par::Seq,
-                mem,
-                Default::default(),
-            )
-            .is_err()
-            {
+            if !cholesky_solve_in_place(&mut hess[..n * n], n, &mut grad[..n]) {
                 break;
             }
-            faer::linalg::cholesky::llt::solve::solve_in_place(
-                h.as_ref(),
-                faer::MatMut::from_column_major_slice_mut(&mut grad[..n], n, 1),
-                faer::Par::Seq,
-                mem,
-            );
             let step = &grad[..n];
             // Near the root Newton converges quadratically: after a full step
             // of size s the error is about (H'/2H) s², below 1e-16 m³/s for
@@ -1220,4 +1226,64 @@ pub fn monotone_root(
         }
     }
     q
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cholesky_solve_in_place;
+    use faer::linalg::solvers::Solve;
+
+    /// Second method: faer's own Cholesky solve of the same random symmetric
+    /// positive definite systems (n = 1–8, condition up to about 1e6), to
+    /// 1e-9 relative; and an indefinite matrix is refused.
+    #[test]
+    fn the_small_cholesky_solve_equals_faers() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut uniform = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in 1..=8 {
+            for trial in 0..20 {
+                let m = faer::Mat::<f64>::from_fn(n, n, |_, _| uniform());
+                let spread = 10f64.powi(trial % 4);
+                let mut h = &m * m.transpose();
+                for i in 0..n {
+                    h[(i, i)] += 1e-3 * spread * (1 + i) as f64;
+                }
+                let b: Vec<f64> = (0..n).map(|_| uniform()).collect();
+                let reference = h
+                    .llt(faer::Side::Lower)
+                    .expect("positive definite")
+                    .solve(faer::Mat::from_fn(n, 1, |i, _| b[i]));
+                let mut col = vec![0.0; n * n];
+                for j in 0..n {
+                    for i in 0..n {
+                        col[i + n * j] = h[(i, j)];
+                    }
+                }
+                let mut x = b.clone();
+                assert!(cholesky_solve_in_place(&mut col, n, &mut x));
+                let norm = (0..n).map(|i| reference[(i, 0)].abs()).fold(0.0, f64::max);
+                for i in 0..n {
+                    assert!(
+                        (x[i] - reference[(i, 0)]).abs() <= 1e-9 * norm,
+                        "n = {n}, trial {trial}: {} against {}",
+                        x[i],
+                        reference[(i, 0)]
+                    );
+                }
+            }
+        }
+        let mut indefinite = vec![1.0, 2.0, 2.0, 1.0];
+        assert!(!cholesky_solve_in_place(
+            &mut indefinite,
+            2,
+            &mut [1.0, 1.0]
+        ));
+        let mut nan = vec![f64::NAN];
+        assert!(!cholesky_solve_in_place(&mut nan, 1, &mut [1.0]));
+    }
 }
