@@ -136,10 +136,15 @@ pub fn format_csv_number(v: f64) -> String {
 /// Appends `v` as [`format_csv_number`] writes it (no allocation; for
 /// streamed CSV rows).
 ///
-/// The shortest digits come from `zmij` (several times faster than `std`'s
-/// float formatting, which the streamed CSV of a long road run spent about a
-/// quarter of its instructions in); they are laid out here exactly as `{}` and
-/// `{:e}` lay them out (test `csv_numbers_are_the_bytes_std_writes`).
+/// The shortest digits come from `zmij` (2–3 times faster than `std`'s
+/// float formatting in the physical range, which the streamed CSV of a long
+/// road run spent about a quarter of its instructions in); they are laid out
+/// here as `{}` and `{:e}` lay them out (test
+/// `csv_numbers_are_the_bytes_std_writes`). The one difference: where the
+/// binary value lies exactly halfway between two shortest texts (values with
+/// few mantissa bits, e.g. `1.3783950805664062`, exactly an `f32`), `std`
+/// rounds the last digit half up and zmij half to even; both texts are
+/// shortest and parse back to the same `f64`.
 pub fn push_csv_number(out: &mut String, v: f64) {
     if v == 0.0 || !v.is_finite() {
         use std::fmt::Write;
@@ -148,13 +153,27 @@ pub fn push_csv_number(out: &mut String, v: f64) {
     }
     let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(v);
-    if (1e-4..1e15).contains(&v.abs()) {
+    let a = v.abs();
+    if (1e-4..1e15).contains(&a) {
         // zmij writes this range positionally too, integers with ".0".
         out.push_str(text.strip_suffix(".0").unwrap_or(text));
         return;
     }
-    // Exponent form d[.ddd]e<k>, no sign for k ≥ 0 (zmij writes 1e-5 ≤ |v|
-    // < 1e-4 and 1e15 ≤ |v| < 1e16 positionally, and `e+` above).
+    if !(1e-5..1e16).contains(&a) {
+        // zmij writes these as std's `{:e}` does, but with `e+` for a
+        // positive exponent.
+        match text.split_once("e+") {
+            Some((mantissa, exponent)) => {
+                out.push_str(mantissa);
+                out.push('e');
+                out.push_str(exponent);
+            }
+            None => out.push_str(text),
+        }
+        return;
+    }
+    // Exponent form d[.ddd]e<k>, no sign for k ≥ 0, of what zmij writes
+    // positionally (1e-5 ≤ |v| < 1e-4 and 1e15 ≤ |v| < 1e16).
     let (negative, digits, point) = decimal_digits(text.as_bytes());
     let mut line = [0u8; 48];
     let mut n = 0;
@@ -362,9 +381,14 @@ mod tests {
     use super::*;
 
     /// Reference: `std`'s own `{}` / `{:e}` of the same value, the format the
-    /// CSV had before zmij: over a million random bit patterns (every
-    /// exponent), random values in the physical range of a history, and the
-    /// edges of the positional range, the bytes are the same.
+    /// CSV had before zmij, over a million random bit patterns (every
+    /// exponent), random values in the physical range of a history, values
+    /// with few mantissa bits (dyadic fractions, `f32`s widened, where ties
+    /// are common), every power of ten's neighbours and the edges of the
+    /// positional and exponent ranges. The bytes are the same except at an
+    /// exact tie, which is checked exactly: the value's full decimal
+    /// expansion (`{:.1100e}`, exact for every `f64`) is our text's digits
+    /// followed by a 5, our last digit even and std's one more.
     #[test]
     fn csv_numbers_are_the_bytes_std_writes() {
         fn std_text(v: f64) -> String {
@@ -374,6 +398,16 @@ mod tests {
             } else {
                 format!("{v:e}")
             }
+        }
+        /// Significant digits of a decimal text (sign, point, exponent and
+        /// leading or trailing zeros dropped).
+        fn significant(text: &str) -> String {
+            let mantissa = text.split(['e', 'E']).next().unwrap_or("");
+            let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+            digits
+                .trim_start_matches('0')
+                .trim_end_matches('0')
+                .to_string()
         }
         let mut state = 0x9e37_79b9_7f4a_7c15_u64;
         let mut next = || {
@@ -389,9 +423,12 @@ mod tests {
             -1.0,
             1e-4,
             0.99999e-4,
+            1e-5,
+            0.99999e-5,
             1e15,
             9.99999e14,
             1e16,
+            9.99999e15,
             1e22,
             1e23,
             5e-324,
@@ -401,10 +438,17 @@ mod tests {
             0.1,
             0.3,
             123456789012345.6,
+            1.3783950805664062,
             f64::NAN,
             f64::INFINITY,
             f64::NEG_INFINITY,
         ];
+        for k in -320..=308 {
+            let p = format!("1e{k}").parse::<f64>().expect("a power of ten");
+            for d in -3i64..=3 {
+                values.push(f64::from_bits((p.to_bits() as i64 + d) as u64));
+            }
+        }
         for _ in 0..1_000_000 {
             values.push(f64::from_bits(next()));
             // Uniform mantissa, exponent over 1e-12 .. 1e8 (strokes to Pa).
@@ -412,35 +456,39 @@ mod tests {
             let e = (next() % 20) as i32 - 12;
             values.push((u - 0.5) * 10f64.powi(e));
         }
+        for _ in 0..200_000 {
+            values.push(f32::from_bits(next() as u32) as f64);
+            let k = [10, 12, 16, 20, 24][(next() % 5) as usize];
+            let e = (next() % 60) as i32 - 30;
+            values.push((next() >> 40) as f64 / 2f64.powi(k) * 10f64.powi(e / 10));
+        }
         let mut out = String::new();
         let mut ties = 0;
         for v in values {
             out.clear();
             push_csv_number(&mut out, v);
             let reference = std_text(v);
-            if out != reference {
-                // Where the exact binary value lies halfway between two
-                // shortest texts, std rounds the last digit half up and zmij
-                // half to even: both are shortest and both parse back to `v`.
-                let (a, b) = (out.as_bytes(), reference.as_bytes());
-                let differ: Vec<usize> = (0..a.len().max(b.len()))
-                    .filter(|&i| a.get(i) != b.get(i))
-                    .collect();
-                assert!(
-                    a.len() == b.len()
-                        && differ.len() == 1
-                        && a[differ[0]].abs_diff(b[differ[0]]) == 1
-                        && out.parse::<f64>() == Ok(v),
-                    "bits {:#x}: {out} against std's {reference}",
-                    v.to_bits()
-                );
-                ties += 1;
+            if out == reference {
+                continue;
             }
+            let (ours, theirs) = (significant(&out), significant(&reference));
+            let exact = significant(&format!("{v:.1100e}"));
+            let (last, stem) = (ours.as_bytes()[ours.len() - 1], &ours[..ours.len() - 1]);
+            assert!(
+                v.is_finite()
+                    && out.parse::<f64>() == Ok(v)
+                    && exact == format!("{ours}5")
+                    && last % 2 == 0
+                    && theirs == format!("{stem}{}", (last + 1) as char),
+                "bits {:#x}: {out} against std's {reference} (exact {exact})",
+                v.to_bits()
+            );
+            ties += 1;
         }
-        // A tie needs the exact binary value to end one digit past the
-        // shortest text (few fraction bits: 260 of these two million values
-        // at the time of writing, all of magnitude 2e12 and more).
-        assert!(ties < 1000, "{ties} ties");
+        // Ties are values with few mantissa bits: 4372 of these 2.4 million
+        // at the time of writing, nearly all among the f32s and dyadic
+        // fractions.
+        assert!(ties > 0 && ties < 100_000, "{ties} ties");
     }
 
     #[test]
