@@ -199,11 +199,18 @@ fn resolve_log(axis: &Axis, data: Option<(f64, f64)>) -> Result<Resolved> {
             let (mut a, mut b) = data.unwrap_or((1.0, 10.0));
             if a == b {
                 a /= 2.0;
-                b *= 2.0;
+                // At the top of the f64 range, doubling overflows.
+                b = (b * 2.0).min(f64::MAX);
             }
             (snap_125(a.log10(), false), snap_125(b.log10(), true))
         }
     };
+    // A snapped end can leave the f64 range (1e308 snaps up to 2e308): the
+    // decade count below must stay finite (it sized a tick vector by it).
+    let (lo, hi) = (lo.max(f64::MIN_POSITIVE.log10()), hi.min(f64::MAX.log10()));
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        return Err(bad_range(axis, 10f64.powf(lo), 10f64.powf(hi)));
+    }
     let first = (lo - 1e-9).ceil() as i32;
     let last = (hi + 1e-9).floor() as i32;
     let decades = (first..=last).count();

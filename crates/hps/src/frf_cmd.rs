@@ -333,16 +333,41 @@ fn add_files(
     caption: &str,
     vehicle: bool,
     csv_name: impl Fn(&DesignFrf) -> String,
-) -> Result<()> {
+) -> Result<Vec<String>> {
     let r0 = &frfs[0].response;
     let (p, m) = (r0.outputs().len(), r0.inputs().len());
     let n = p.max(m);
     let all: Vec<(usize, usize)> = (1..=p).flat_map(|i| (1..=m).map(move |j| (i, j))).collect();
-    files.add(
-        out.join("frf_matrix.svg"),
-        hps_report::panel_svg(&panel_figure(frfs, &all, p, m, caption))?,
-    )?;
-    if vehicle && n >= 3 {
+    // A pair whose response is exactly zero at every frequency of every
+    // design (a decoupled input and output) has no magnitude on a log axis:
+    // it is left out of the figures, said in the caption, and kept in the CSV.
+    let zero = |&(i, j): &(usize, usize)| {
+        frfs.iter()
+            .all(|f| f.response.get(i - 1, j - 1).iter().all(|g| g.norm() == 0.0))
+    };
+    let (zeros, drawn): (Vec<_>, Vec<_>) = all.iter().copied().partition(zero);
+    let names: Vec<String> = zeros.iter().map(|&(i, j)| gij(i, j, n)).collect();
+    let caption = if zeros.is_empty() {
+        caption.to_string()
+    } else {
+        format!(
+            "{caption} ({} identically zero, not drawn; in the CSV)",
+            names.join(", ")
+        )
+    };
+    if !drawn.is_empty() {
+        let (rows, cols) = if zeros.is_empty() {
+            (p, m)
+        } else {
+            let cols = drawn.len().min(m);
+            (drawn.len().div_ceil(cols), cols)
+        };
+        files.add(
+            out.join("frf_matrix.svg"),
+            hps_report::panel_svg(&panel_figure(frfs, &drawn, rows, cols, &caption))?,
+        )?;
+    }
+    if vehicle && n >= 3 && zeros.is_empty() {
         let fig3 = panel_figure(
             frfs,
             &[(2, 2), (2, 3), (3, 2), (3, 3)],
@@ -352,7 +377,7 @@ fn add_files(
         );
         files.add(out.join("fig3.svg"), hps_report::panel_svg(&fig3)?)?;
     }
-    for &(i, j) in &all {
+    for &(i, j) in &drawn {
         if i <= j || !vehicle {
             let g = gij(i, j, n);
             let c = if vehicle {
@@ -373,7 +398,7 @@ fn add_files(
     for f in frfs {
         files.add(out.join(csv_name(f)), hps_report::csv(&csv_table(f)?))?;
     }
-    Ok(())
+    Ok(names)
 }
 
 pub fn file_stem(label: &str) -> String {
@@ -417,7 +442,7 @@ fn run_state_space(a: &Args, path: &Path) -> Result<()> {
     let caption = format!("{}: frequency responses", path.display());
     let mut files = io::OutputSet::files();
     let frfs = [f];
-    add_files(&mut files, &frfs, &a.out, &caption, false, |_| {
+    let zeros = add_files(&mut files, &frfs, &a.out, &caption, false, |_| {
         "frf.csv".to_string()
     })?;
     let n_files = commit(files, &a.out)?;
@@ -432,6 +457,12 @@ fn run_state_space(a: &Args, path: &Path) -> Result<()> {
         a.to_hz,
         r.method().name()
     );
+    if !zeros.is_empty() {
+        outln!(
+            "{} identically zero at every frequency: in frf.csv, not drawn (no magnitude on a log axis)",
+            zeros.join(", ")
+        );
+    }
     outln!("wrote {n_files} files to {}", a.out.display());
     Ok(())
 }

@@ -928,28 +928,66 @@ fn resolve_folder(dir: &Path) -> Result<PathBuf> {
 /// Refuses a file target that exists as a folder (replacing it would
 /// destroy the folder), before anything is written.
 pub fn check_file_target(path: &Path) -> Result<()> {
-    if fs::metadata(path).is_ok_and(|m| m.is_dir()) {
+    let Ok(m) = fs::symlink_metadata(path) else {
+        return Ok(());
+    };
+    let kind = m.file_type();
+    if kind.is_dir() {
         bail!(
             "cannot write {}: it is a folder, expected a file (or a path that does not exist)",
             path.display()
         );
     }
+    if !kind.is_file() {
+        // Renaming the new file over it would replace the link, device or
+        // FIFO itself (as root, even /dev/null).
+        bail!(
+            "cannot write {}: it is a {}, not a regular file; hps replaces only regular files (give the file's own path, or a new one); it was left as it is",
+            path.display(),
+            special_kind(&kind)
+        );
+    }
     Ok(())
 }
 
-/// Refuses a folder target that exists as a file, or as a folder that is
-/// neither empty nor an hps report (which replacing would destroy).
+/// What a non-regular, non-folder directory entry is, in words.
+fn special_kind(kind: &fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    if kind.is_symlink() {
+        "symbolic link"
+    } else if kind.is_char_device() || kind.is_block_device() {
+        "device"
+    } else if kind.is_fifo() {
+        "FIFO"
+    } else if kind.is_socket() {
+        "socket"
+    } else {
+        "special file"
+    }
+}
+
+/// Refuses a folder target that exists as a file, a link or a special
+/// file, or as a folder that is neither empty nor an hps report (which
+/// replacing would destroy).
 pub fn check_folder_target(dir: &Path) -> Result<()> {
-    if let Ok(m) = fs::metadata(dir) {
-        if !m.is_dir() {
+    if let Ok(m) = fs::symlink_metadata(dir) {
+        let kind = m.file_type();
+        if kind.is_file() {
             bail!(
                 "cannot write the folder {}: it is an existing file, expected a folder (or a path that does not exist); the file was left as it is",
                 dir.display()
             );
         }
-        if !replaceable(dir) {
+        if !kind.is_dir() {
             bail!(
-                "cannot replace the folder {}: it is not empty and does not look like an hps report (no index.html and study.json); choose another --out or remove it yourself",
+                "cannot write the folder {}: it is a {}, expected a folder (or a path that does not exist); it was left as it is",
+                dir.display(),
+                special_kind(&kind)
+            );
+        }
+        if let Err(why) = replaceable(dir) {
+            bail!(
+                "cannot replace the folder {}: it is not empty and {why}; choose another --out or remove it yourself",
                 dir.display()
             );
         }
@@ -957,10 +995,50 @@ pub fn check_folder_target(dir: &Path) -> Result<()> {
     Ok(())
 }
 
-/// An existing folder may be replaced if it is empty or is an hps report.
-fn replaceable(dir: &Path) -> bool {
-    let empty = fs::read_dir(dir).is_ok_and(|mut r| r.next().is_none());
-    empty || (dir.join("index.html").is_file() && dir.join("study.json").is_file())
+/// The kinds of file an hps report writes: a folder holding anything else
+/// holds a user's file, which replacing the folder would destroy.
+const REPORT_EXTENSIONS: [&str; 4] = ["csv", "html", "json", "svg"];
+
+/// An existing folder may be replaced if it is empty or is an hps report:
+/// an `index.html`, a `study.json` whose `tool` is hps, and nothing but
+/// folders and the kinds of file a report writes. `Err` says why not.
+fn replaceable(dir: &Path) -> std::result::Result<(), String> {
+    if fs::read_dir(dir).is_ok_and(|mut r| r.next().is_none()) {
+        return Ok(());
+    }
+    let study = fs::read_to_string(dir.join("study.json")).ok();
+    let by_hps = study
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v.get("tool")?.as_str().map(|t| t.starts_with("hps ")))
+        .unwrap_or(false);
+    if !(dir.join("index.html").is_file() && by_hps) {
+        return Err(
+            "does not look like an hps report (no index.html and study.json written by hps)".into(),
+        );
+    }
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let entries = fs::read_dir(&d).map_err(|e| format!("cannot be read ({e})"))?;
+        for entry in entries {
+            let entry = entry.map_err(|e| format!("cannot be read ({e})"))?;
+            let path = entry.path();
+            let kind = entry
+                .file_type()
+                .map_err(|e| format!("cannot be read ({e})"))?;
+            if kind.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+            if !kind.is_file() || !REPORT_EXTENSIONS.contains(&ext) {
+                return Err(format!(
+                    "holds {}, which no hps report writes (it would be lost)",
+                    path.display()
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Creates `dir` and its missing ancestors, logging each for removal.

@@ -107,9 +107,7 @@ fn settings(c: &Common) -> Result<SimSettings> {
 
 /// The run settings of `--rtol` and `--sample-rate-hz` (checked).
 pub fn sim_settings(rtol: f64, sample_rate_hz: f64) -> Result<SimSettings> {
-    if !(rtol.is_finite() && rtol > 0.0 && rtol < 1e-2) {
-        bail!("--rtol = {rtol}: expected a relative tolerance between 0 and 1e-2");
-    }
+    in_range("--rtol", rtol, lim::RTOL)?;
     in_range("--sample-rate-hz", sample_rate_hz, lim::SAMPLE_RATE_HZ)?;
     Ok(SimSettings {
         rtol,

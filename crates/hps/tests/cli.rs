@@ -450,6 +450,67 @@ fn mass_spring_damper_matches_its_closed_form() {
     }
 }
 
+/// `hps frf --state-space` of the JSON `system` written as `d/name.json`,
+/// into `d/name`: its output and the folder.
+fn state_space_frf(d: &Path, name: &str, system: &str, points: &str) -> (Output, PathBuf) {
+    let file = d.join(format!("{name}.json"));
+    std::fs::write(&file, system).unwrap();
+    let out = d.join(name);
+    std::fs::remove_dir_all(&out).ok();
+    let args = [
+        "frf",
+        "--state-space",
+        s(&file),
+        "--out",
+        s(&out),
+        "--points",
+        points,
+    ];
+    (hps(&args), out)
+}
+
+/// Found by a hostile-input sweep: a decoupled system (a pair whose
+/// response is exactly zero) failed in the log-axis plot, and D = 1e308
+/// aborted on a tick vector sized by an overflowed axis end. Reference:
+/// closed forms, G11 = 1/(jω + 1), G22 = 1/(jω + 2), G12 = G21 = 0, and
+/// G = 1e308 + 1/(jω + 1) = 1e308 to rounding.
+#[test]
+fn decoupled_and_huge_state_spaces_give_their_frfs() {
+    let d = tmp("ss-decoupled");
+    let (o, out) = state_space_frf(
+        &d,
+        "diag",
+        r#"{"A": [[-1, 0], [0, -2]], "B": [[1, 0], [0, 1]], "C": [[1, 0], [0, 1]], "D": [[0, 0], [0, 0]]}"#,
+        "50",
+    );
+    assert_ok(&o);
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains("G12, G21 identically zero"), "{said}");
+    for f in ["frf.csv", "frf_matrix.svg", "bode_G11.svg", "bode_G22.svg"] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    assert!(!out.join("bode_G12.svg").exists());
+    let (_, cols) = read_csv(&out.join("frf.csv"));
+    for (k, f) in cols["freq_hz"].iter().enumerate() {
+        let w = std::f64::consts::TAU * f;
+        assert_eq!(cols["G12_mag"][k], 0.0);
+        assert_eq!(cols["G21_mag"][k], 0.0);
+        let g22 = 1.0 / (4.0 + w * w).sqrt();
+        assert!((cols["G22_mag"][k] / g22 - 1.0).abs() < 1e-12, "{f} Hz");
+    }
+    let (o, out) = state_space_frf(
+        &d,
+        "huge",
+        r#"{"A": [[-1]], "B": [[1]], "C": [[1]], "D": [[1e308]]}"#,
+        "10",
+    );
+    assert_ok(&o);
+    let (_, cols) = read_csv(&out.join("frf.csv"));
+    assert!(cols["G11_mag"]
+        .iter()
+        .all(|&g| (g / 1e308 - 1.0).abs() < 1e-12));
+}
+
 #[test]
 fn the_vehicles_linearise_json_gives_the_vehicles_frf() {
     // Reference: `hps frf` on the vehicle for the same design (the same

@@ -233,6 +233,74 @@ fn targets_of_the_wrong_kind_are_refused_and_left_untouched() {
     assert!(hidden(&d).is_empty(), "{:?}", hidden(&d));
 }
 
+/// Found by a hostile-input sweep: a symlink, a FIFO or a device at an
+/// output path was replaced by a regular file (as root even /dev/null), and
+/// a folder that only looked like a report (an index.html and a study.json
+/// by name) lost a user's file.
+#[test]
+fn links_fifos_and_foreign_report_folders_are_refused_and_left_untouched() {
+    use std::os::unix::fs::FileTypeExt;
+    let d = scratch("special");
+    let v = no_conductors(&d);
+    let kind = |p: &Path| std::fs::symlink_metadata(p).unwrap().file_type();
+    // A symlink to a user's file: neither the link nor its target changes.
+    let target = d.join("mine.json");
+    std::fs::write(&target, "mine").unwrap();
+    let link = d.join("link.json");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let o = hps(&["linearise", s(&v), "--json", "--out", s(&link)]);
+    assert_failed(&o, &["link.json", "symbolic link"]);
+    assert!(kind(&link).is_symlink());
+    assert_eq!(std::fs::read(&target).unwrap(), b"mine");
+    // A FIFO (mkfifo): still a FIFO afterwards.
+    let fifo = d.join("pipe.csv");
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    let o = hps(&[
+        "table2",
+        s(&v),
+        "--designs",
+        "unconnected",
+        "--csv",
+        s(&fifo),
+    ]);
+    assert_failed(&o, &["pipe.csv", "FIFO"]);
+    assert!(kind(&fifo).is_fifo());
+    // report --out at a symlink to a folder.
+    let real = d.join("real");
+    std::fs::create_dir(&real).unwrap();
+    let dir_link = d.join("report-link");
+    std::os::unix::fs::symlink(&real, &dir_link).unwrap();
+    let o = hps(&["report", s(&v), "--spectral-only", "--out", s(&dir_link)]);
+    assert_failed(&o, &["report-link", "symbolic link"]);
+    assert!(kind(&dir_link).is_symlink());
+    // A folder with an index.html and a study.json that hps did not write.
+    let site = d.join("site");
+    std::fs::create_dir(&site).unwrap();
+    std::fs::write(site.join("index.html"), "hi").unwrap();
+    std::fs::write(site.join("study.json"), "not json").unwrap();
+    std::fs::write(site.join("thesis.tex"), "years of work").unwrap();
+    let o = hps(&["report", s(&v), "--spectral-only", "--out", s(&site)]);
+    assert_failed(&o, &["site", "does not look like an hps report"]);
+    assert_eq!(snapshot(&site).len(), 3);
+    // A real hps report with a user's file added: refused, naming the file.
+    let report = d.join("report");
+    let o = hps(&["report", s(&v), "--spectral-only", "--out", s(&report)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    std::fs::write(report.join("notes.txt"), "my notes").unwrap();
+    let o = hps(&["report", s(&v), "--spectral-only", "--out", s(&report)]);
+    assert_failed(&o, &["notes.txt", "no hps report writes"]);
+    assert_eq!(
+        std::fs::read(report.join("notes.txt")).unwrap(),
+        b"my notes"
+    );
+    // Without it, the report is replaced as before.
+    std::fs::remove_file(report.join("notes.txt")).unwrap();
+    let o = hps(&["report", s(&v), "--spectral-only", "--out", s(&report)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(hidden(&d).is_empty(), "{:?}", hidden(&d));
+}
+
 // ---------------------------------------------------------------------------
 // A full disk, injected.
 

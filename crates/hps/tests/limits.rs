@@ -46,6 +46,32 @@ fn assert_rejected(o: &Output, needles: &[&str], what: &str) {
     }
 }
 
+/// The README's range of `--rtol` is 1e-12 – 1e-2 with both ends in; the
+/// run's own check refused 1e-2 (found by a hostile-input sweep).
+#[test]
+fn the_ends_of_a_documented_range_are_accepted() {
+    let d = scratch("ends");
+    let f = PAPER_PATH.with(|p| p.clone());
+    let out = d.join("out");
+    let o = hps(&["simulate", "bump", &f, "--rtol", "1e-2", "--out", s(&out)]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let o = hps(&[
+        "simulate",
+        "bump",
+        &f,
+        "--rtol",
+        "1.1e-2",
+        "--out",
+        s(&d.join("o2")),
+    ]);
+    assert_rejected(&o, &["--rtol", "1.1e-2"], "--rtol above its range");
+}
+
 #[test]
 fn former_unbounded_flags_are_rejected_and_write_nothing() {
     let d = scratch("flags");
