@@ -289,6 +289,53 @@ pub struct Target {
     eval: Eval,
 }
 
+/// The highest natural frequency a mode target may give, Hz (a truck's
+/// modes lie below 100 Hz).
+const MAX_OBSERVED_HZ: f64 = 1000.0;
+
+/// An observed value within what a truck can show, by its unit: a
+/// measurement of 1e308 N passed before and made the fit "converge" on a
+/// meaningless cost. Tyre forces at most 10 MN, frequencies (0, 1000] Hz,
+/// magnitudes within ±400 dB, phases within ±1e5°, dimensionless values
+/// (DLSC, damping ratios, noisy ones a little below 0) in [−1, 10].
+fn plausible(e: &Entry) -> Result<(), String> {
+    let v = e.observed;
+    let (ok, expected) = match e.unit {
+        "N" => (v.abs() <= 1e7, "a force of at most 1e7 N"),
+        "Hz" => (
+            v > 0.0 && v <= MAX_OBSERVED_HZ,
+            "a frequency above 0 and at most 1000 Hz",
+        ),
+        "dB" => (v.abs() <= 400.0, "a magnitude within ±400 dB"),
+        "deg" => (v.abs() <= 1e5, "a phase within ±1e5 deg"),
+        // A measured damping ratio near zero can come out below it.
+        _ => (
+            (-1.0..=10.0).contains(&v),
+            "a dimensionless value from -1 to 10",
+        ),
+    };
+    if v.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "{}: observed {} {}: expected {expected}",
+            e.label,
+            shown(v),
+            e.unit
+        ))
+    }
+}
+
+/// A number for a message: positional in 1e-4 ≤ |v| < 1e15, else in
+/// exponent form (1e308 is not written with 309 digits).
+fn shown(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e15).contains(&v.abs()) || !v.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 fn need(what: &str, v: Option<f64>, default: f64) -> Result<f64, String> {
     let s = v.unwrap_or(default);
     if s.is_finite() && s > 0.0 {
@@ -706,6 +753,14 @@ impl Target {
                 let mut seen = std::collections::BTreeMap::<String, usize>::new();
                 let mut wanted = Vec::new();
                 for m in &list {
+                    let f = m.natural_frequency_hz;
+                    if !(f.is_finite() && f > 0.0 && f <= MAX_OBSERVED_HZ) {
+                        return Err(format!(
+                            "mode {}: natural_frequency_hz = {}: expected a natural frequency above 0 and at most {MAX_OBSERVED_HZ} Hz",
+                            m.label,
+                            shown(f)
+                        ));
+                    }
                     let k = seen.entry(m.label.clone()).or_default();
                     entries.push(Entry {
                         label: format!("{} mode {} #{}, Hz", label_of(&d), m.label, *k + 1),
@@ -746,6 +801,9 @@ impl Target {
         let weight = weight.unwrap_or(1.0);
         if !(weight.is_finite() && weight > 0.0) {
             return Err(format!("weight = {weight}: expected a positive number"));
+        }
+        for e in &entries {
+            plausible(e)?;
         }
         Ok(Target {
             name: name.to_string(),

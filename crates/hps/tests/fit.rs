@@ -248,6 +248,43 @@ fn bad_fit_input_is_named_and_nothing_is_written() {
         ],
         "axle `X` is not in the vehicle",
     );
+    // Observed values no truck shows (found by a hostile-input sweep: 1e308
+    // Hz "converged" and wrote the files; -1 Hz blamed the derived sigma).
+    for (name, f, needle) in [
+        ("huge-mode.json", "1e308", "natural_frequency_hz = 1e308"),
+        ("negative-mode.json", "-1", "natural_frequency_hz = -1"),
+    ] {
+        std::fs::write(
+            d.join(name),
+            format!(
+                r#"{{"targets": [{{"kind": "modes", "design": 20, "valve": "tangent", "modes": [{{"label": "pitch", "natural_frequency_hz": {f}}}]}}]}}"#
+            ),
+        )
+        .unwrap();
+        check(
+            &[
+                "--targets",
+                &d.join(name).display().to_string(),
+                "--free",
+                "units[*].gas_volume_m3",
+            ],
+            needle,
+        );
+    }
+    std::fs::write(
+        d.join("huge-peak.json"),
+        r#"{"bump_height_m": 0.1, "bump_length_m": 1.0, "speed_kmh": 5.0, "rows": [{"conductor_diameter_mm": 20, "axles": [{"name": "F", "peak_kn": 1e300}]}]}"#,
+    )
+    .unwrap();
+    check(
+        &[
+            "--targets",
+            &d.join("huge-peak.json").display().to_string(),
+            "--free",
+            "oil.viscosity_pa_s",
+        ],
+        "expected a force of at most 1e7 N",
+    );
     // A design the vehicle cannot make: a conductor diameter for a vehicle without conductors.
     let mut v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(fixture()).unwrap()).unwrap();
