@@ -54,7 +54,13 @@ impl FromStr for Designs {
 
     fn from_str(s: &str) -> Result<Self, String> {
         let mut out: Vec<(&str, Design)> = Vec::new();
-        for t in s.split(',').map(str::trim).filter(|t| !t.is_empty()) {
+        let entries: Vec<&str> = s.split(',').map(str::trim).collect();
+        if entries.iter().any(|t| t.is_empty()) && entries.iter().any(|t| !t.is_empty()) {
+            return Err(format!(
+                "`{s}` has an empty entry: expected `unconnected` and/or conductor diameters in mm, comma separated"
+            ));
+        }
+        for t in entries.into_iter().filter(|t| !t.is_empty()) {
             let d = if t.eq_ignore_ascii_case("unconnected") {
                 Design::Unconnected
             } else if t.parse::<f64>().is_ok() {
@@ -112,6 +118,11 @@ impl FromStr for SpeedsKmh {
         }
         for t in s.split(',') {
             ranged_number(lim::ROAD_SPEED_KMH, t.trim())?;
+        }
+        for (k, x) in v.iter().enumerate() {
+            if v[..k].contains(x) {
+                return Err(format!("{x} km/h is given twice; expected each speed once"));
+            }
         }
         Ok(SpeedsKmh(v))
     }
@@ -299,6 +310,12 @@ mod tests {
         assert!(e.contains("repeats `20`"), "{e}");
         assert!("20,20.001".parse::<Designs>().is_ok());
         assert!(" , ".parse::<Designs>().unwrap_err().contains("is empty"));
+        // Found by a hostile-input sweep: an empty entry was dropped silently.
+        let e = "10,,20".parse::<Designs>().unwrap_err();
+        assert!(e.contains("has an empty entry"), "{e}");
+        let e = "60,60.0".parse::<SpeedsKmh>().unwrap_err();
+        assert!(e.contains("60 km/h is given twice"), "{e}");
+        assert_eq!("60,70".parse::<SpeedsKmh>().unwrap().0, [60.0, 70.0]);
     }
 
     #[test]

@@ -74,22 +74,31 @@ pub fn in_range(what: &str, v: f64, (lo, hi, unit): lim::Range<f64>) -> Result<f
 
 /// Checks the length of one time history: `duration_s × rate_hz` samples at
 /// most [`lim::MAX_SAMPLES`].
-pub fn check_samples(what: &str, duration_s: f64, rate_hz: f64) -> Result<()> {
-    check_sample_cap(what, duration_s, rate_hz, lim::MAX_SAMPLES)
+pub fn check_samples(what: &str, duration_s: f64, rate_hz: f64, hint: &str) -> Result<()> {
+    check_sample_cap(what, duration_s, rate_hz, lim::MAX_SAMPLES, hint)
 }
 
 /// [`check_samples`] for a history streamed to a file: at most
 /// [`lim::MAX_STREAMED_SAMPLES`].
 pub fn check_streamed_samples(what: &str, duration_s: f64, rate_hz: f64) -> Result<()> {
-    check_sample_cap(what, duration_s, rate_hz, lim::MAX_STREAMED_SAMPLES)
+    check_sample_cap(
+        what,
+        duration_s,
+        rate_hz,
+        lim::MAX_STREAMED_SAMPLES,
+        SIMULATE_HINT,
+    )
 }
 
-fn check_sample_cap(what: &str, duration_s: f64, rate_hz: f64, cap: f64) -> Result<()> {
+/// What a `simulate` run can change to stay under the sample cap.
+pub const SIMULATE_HINT: &str = "shorten --distance-m, raise --speed-kmh or lower --sample-rate-hz";
+
+fn check_sample_cap(what: &str, duration_s: f64, rate_hz: f64, cap: f64, hint: &str) -> Result<()> {
     let n = duration_s * rate_hz;
     if !(n.is_finite() && n <= cap) {
         bail!(
             "{what}: {duration_s:.0} s at {rate_hz} Hz is {n:.3e} samples; expected at most {cap:e} \
-             (shorten --distance-m, raise --speed-kmh or lower --sample-rate-hz)"
+             ({hint})"
         );
     }
     Ok(())

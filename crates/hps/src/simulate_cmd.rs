@@ -216,7 +216,12 @@ pub fn run_history<R: RoadProfile>(
     t_end: f64,
     s: &SimSettings,
 ) -> Result<History> {
-    crate::design::check_samples("simulate", t_end, s.sample_rate_hz)?;
+    crate::design::check_samples(
+        "simulate",
+        t_end,
+        s.sample_rate_hz,
+        crate::design::SIMULATE_HINT,
+    )?;
     let mut rows = HistoryRows(Vec::new());
     let r = simulate_into(model, inputs, t_end, s, &mut rows, &mut |_| {})?;
     if let Some(t) = r.status.stopped_at() {

@@ -218,7 +218,12 @@ pub fn table3_settings(
     if !spectral_only {
         // The slowest speed gives the longest history (sampled at 200 Hz).
         let v_min = speeds_kmh.iter().copied().fold(f64::INFINITY, f64::min) / 3.6;
-        check_samples("table3 time domain", distance_m / v_min, 200.0)?;
+        check_samples(
+            "table3 time domain",
+            distance_m / v_min,
+            200.0,
+            "shorten --distance-m or raise the lowest of --speeds-kmh; table3 samples its runs at 200 Hz",
+        )?;
     }
     Ok(Table3Settings {
         class,
