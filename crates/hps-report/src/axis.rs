@@ -207,7 +207,9 @@ fn resolve_log(axis: &Axis, data: Option<(f64, f64)>) -> Result<Resolved> {
     };
     // A snapped end can leave the f64 range (1e308 snaps up to 2e308): the
     // decade count below must stay finite (it sized a tick vector by it).
-    let (lo, hi) = (lo.max(f64::MIN_POSITIVE.log10()), hi.min(f64::MAX.log10()));
+    // The bottom likewise: halving the least subnormal gives 0 (log −∞).
+    let smallest = f64::from_bits(1).log10();
+    let (lo, hi) = (lo.max(smallest), hi.min(f64::MAX.log10()));
     if !(lo.is_finite() && hi.is_finite() && lo < hi) {
         return Err(bad_range(axis, 10f64.powf(lo), 10f64.powf(hi)));
     }
@@ -386,6 +388,28 @@ mod tests {
 
     fn labels(r: &Resolved) -> Vec<&str> {
         r.ticks.iter().map(|t| t.label.as_str()).collect()
+    }
+
+    /// Limit cases: data at the ends of the f64 range (a constant 1e308, a
+    /// constant least subnormal) give a finite axis of at most the f64 range's
+    /// 633 decades (the top once snapped to 2e308 = inf and sized the tick
+    /// vector by it: an abort).
+    #[test]
+    fn log_axes_at_the_ends_of_the_f64_range_stay_finite() {
+        let tiny = f64::from_bits(1);
+        for data in [
+            (1e308, 1e308),
+            (f64::MAX, f64::MAX),
+            (tiny, tiny),
+            (tiny, f64::MAX),
+        ] {
+            let r = resolve(&Axis::log("|G|"), Some(data), Steps::Decimal).unwrap();
+            assert!(
+                r.lo.is_finite() && r.hi.is_finite() && r.lo < r.hi,
+                "{data:?}"
+            );
+            assert!(r.ticks.len() <= 634, "{data:?}: {} ticks", r.ticks.len());
+        }
     }
 
     #[test]
