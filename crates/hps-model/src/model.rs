@@ -372,8 +372,9 @@ impl NetworkScratch {
 /// A network's Newton matrix has one row per conductor of a connected group
 /// (2–4 in a tridem or a four-wheel network), solved at every right-hand
 /// side: faer's general factorisation spent about 400 instructions per
-/// call on its recursion and workspace at n = 2, more than the model's whole
-/// gas law (test `the_small_cholesky_solve_equals_faers`).
+/// call (callgrind) on its recursion and workspace at n = 2, where the
+/// arithmetic is a dozen operations (test
+/// `the_small_cholesky_solve_equals_faers`).
 fn cholesky_solve_in_place(h: &mut [f64], n: usize, b: &mut [f64]) -> bool {
     for j in 0..n {
         let d = h[j + n * j] - (0..j).map(|k| h[j + n * k].powi(2)).sum::<f64>();
