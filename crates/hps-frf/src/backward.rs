@@ -25,6 +25,8 @@
 
 use faer::{c64, Mat};
 
+use crate::dense::real_times;
+
 /// `A` and `B` of a model with the parts of `‖jωI − A‖∞` that do not depend on ω.
 pub(crate) struct BackwardCheck<'a> {
     a: &'a Mat<f64>,
@@ -80,14 +82,12 @@ impl<'a> BackwardCheck<'a> {
     /// (infinite if anything is not finite).
     pub(crate) fn residual(&self, omega: f64, x: &Mat<c64>) -> (Mat<c64>, f64) {
         let (n, m) = (x.nrows(), x.ncols());
-        let xr = Mat::from_fn(n, m, |i, j| x[(i, j)].re);
-        let xi = Mat::from_fn(n, m, |i, j| x[(i, j)].im);
-        let (axr, axi) = (self.a * &xr, self.a * &xi);
+        let ax = real_times(self.a.as_ref(), x);
         // r = b − (jωI − A) x = (b + ω Im x + A Re x) + j (A Im x − ω Re x).
         let r = Mat::from_fn(n, m, |i, j| {
             c64::new(
-                self.b[(i, j)] + omega * xi[(i, j)] + axr[(i, j)],
-                axi[(i, j)] - omega * xr[(i, j)],
+                self.b[(i, j)] + omega * x[(i, j)].im + ax[(i, j)].re,
+                ax[(i, j)].im - omega * x[(i, j)].re,
             )
         });
         let m_norm = self.matrix_norm(omega);

@@ -73,6 +73,15 @@ impl DenseKernel {
     }
 }
 
+/// `M X` for a real `M` and a complex `X`, as two real products (of `Re X`
+/// and `Im X`), a quarter of the work of a complex product.
+pub(crate) fn real_times(m: faer::MatRef<'_, f64>, x: &Mat<c64>) -> Mat<c64> {
+    let (n, k) = (x.nrows(), x.ncols());
+    let re = m * Mat::from_fn(n, k, |i, j| x[(i, j)].re);
+    let im = m * Mat::from_fn(n, k, |i, j| x[(i, j)].im);
+    Mat::from_fn(m.nrows(), k, |i, j| c64::new(re[(i, j)], im[(i, j)]))
+}
+
 pub(crate) fn all_finite(x: &Mat<c64>) -> bool {
     (0..x.ncols())
         .all(|j| (0..x.nrows()).all(|i| x[(i, j)].re.is_finite() && x[(i, j)].im.is_finite()))

@@ -13,7 +13,7 @@ use hps_lti::{Signal, StateSpace};
 
 use crate::backward::BackwardCheck;
 use crate::condest::inverse_norm1_estimate_by;
-use crate::dense::DenseKernel;
+use crate::dense::{all_finite, DenseKernel};
 use crate::error::FrfError;
 use crate::grid::FrequencyGrid;
 use crate::hessenberg::{HessenbergKernel, HessenbergScratch};
@@ -508,17 +508,17 @@ impl FrfEvaluator {
                         let scale = dense.c_norm() * x.norm_l2() + ev.feedthrough_norm(omega);
                         let g_norm = frobenius(&scratch.g);
                         let denominator = g_norm.max(CANCELLATION_FLOOR * scale);
-                        // ‖C δ‖ of the refinement corrections from the residual
-                        // and from a rounding-sized one.
-                        let mut cd = vec![c64::new(0.0, 0.0); p * m];
-                        let mut output_norm = |d: Option<Mat<c64>>| match d {
+                        // ‖C δ‖ of the refinement correction δ, the candidate's
+                        // own solve of its residual.
+                        let correction = match solve(&r, false) {
                             Some(d) if all_finite(&d) => {
+                                let mut cd = vec![c64::new(0.0, 0.0); p * m];
                                 dense.output(&d, &mut cd);
                                 frobenius(&cd)
                             }
                             _ => f64::INFINITY,
                         };
-                        let forward_error = ratio(output_norm(solve(&r, false)), denominator);
+                        let forward_error = ratio(correction, denominator);
                         // Any backward-stable solve is only good to about
                         // κ ε ‖C‖‖X‖: above the tolerance, κ₁(jωI − A) by the
                         // candidate's solves (Hager) says how much more is
@@ -778,11 +778,6 @@ fn frobenius_diff(a: &[c64], b: &[c64]) -> f64 {
         .map(|(x, y)| (x - y).norm_sqr())
         .sum::<f64>()
         .sqrt()
-}
-
-fn all_finite(x: &Mat<c64>) -> bool {
-    (0..x.ncols())
-        .all(|j| (0..x.nrows()).all(|i| x[(i, j)].re.is_finite() && x[(i, j)].im.is_finite()))
 }
 
 /// What a candidate kernel's states at a check frequency are computed from.

@@ -12,6 +12,8 @@ use faer::linalg::householder::{
 };
 use faer::{c64, Conj, Mat, Par};
 
+use crate::dense::real_times;
+
 /// The Hessenberg form of a model, ready for per-frequency solves.
 #[derive(Clone, Debug)]
 pub(crate) struct HessenbergKernel {
@@ -83,7 +85,7 @@ fn lo(i: usize) -> usize {
 
 impl HessenbergKernel {
     /// The kernel and the orthogonal `Q` of `A = Q H Qᵀ` (for
-    /// [`HessenbergKernel::states`]).
+    /// [`HessenbergKernel::solve_any`]).
     pub(crate) fn new(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>) -> (Self, Mat<f64>) {
         let (n, m, p) = (a.nrows(), b.ncols(), c.nrows());
         let (hm, q) = hessenberg_reduce(a);
@@ -154,20 +156,13 @@ impl HessenbergKernel {
         s: &mut HessenbergScratch,
     ) -> Option<Mat<c64>> {
         let (n, k) = (self.n, r.ncols());
-        let part = |f: fn(c64) -> f64| Mat::from_fn(n, k, |i, j| f(r[(i, j)]));
-        let (qr, qi) = (
-            q.transpose() * part(|z| z.re),
-            q.transpose() * part(|z| z.im),
-        );
+        let qt_r = real_times(q.transpose(), r);
         // (jωI − H)ᴴ is lower Hessenberg; with rows and columns reversed
         // (J, the reversal) it is upper Hessenberg again:
         // (jωI − H)ᴴ Z = Y ⇔ (J (jωI − H)ᴴ J) (J Z) = J Y.
         let row = |i: usize| if adjoint { n - 1 - i } else { i };
         s.y.clear();
-        s.y.extend((0..n * k).map(|e| {
-            let (i, j) = (row(e / k), e % k);
-            c64::new(qr[(i, j)], qi[(i, j)])
-        }));
+        s.y.extend((0..n * k).map(|e| qt_r[(row(e / k), e % k)]));
         let solved = if adjoint {
             self.solve_reversed_adjoint(omega, k, s)
         } else {
@@ -176,10 +171,8 @@ impl HessenbergKernel {
         if !solved {
             return None;
         }
-        let yr = Mat::from_fn(n, k, |i, j| s.y[row(i) * k + j].re);
-        let yi = Mat::from_fn(n, k, |i, j| s.y[row(i) * k + j].im);
-        let (xr, xi) = (q * &yr, q * &yi);
-        Some(Mat::from_fn(n, k, |i, j| c64::new(xr[(i, j)], xi[(i, j)])))
+        let y = Mat::from_fn(n, k, |i, j| s.y[row(i) * k + j]);
+        Some(real_times(q.as_ref(), &y))
     }
 
     /// `Y = (jωI − H)⁻¹ Y` in place in `s.y` (n × `m` right-hand sides,
