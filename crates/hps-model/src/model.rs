@@ -334,6 +334,16 @@ impl AlgebraicNetwork {
     }
 }
 
+impl Internals {
+    /// Exchanges the warm starts of the algebraic conductor flows (the last
+    /// solve's flows, where the next solve starts) of two workspaces. A
+    /// caller that swaps two workspaces to keep one evaluation's internals
+    /// calls this too, so the next evaluation starts where it would have.
+    pub fn exchange_warm_start(&mut self, other: &mut Internals) {
+        std::mem::swap(&mut self.guess, &mut other.guess);
+    }
+}
+
 /// Buffers of [`Model::solve_algebraic_network`], grown on first use.
 #[derive(Clone, Debug, Default)]
 struct NetworkScratch {

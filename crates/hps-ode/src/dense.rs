@@ -1,18 +1,25 @@
-//! Dense output: Shampine's 4th-order continuous extension of one accepted Dormand–Prince step.
+//! Dense output: the continuous extension of one accepted step, for either pair (Shampine's 4th-order one for Dormand–Prince 5(4), Hairer's 7th-order one for DOP853).
 
 /// The interpolating polynomial of one accepted step `[t_old, t_new]`.
 ///
-/// `y(t_old + θ h) = r1 + θ (r2 + (1−θ) (r3 + θ (r4 + (1−θ) r5)))`, `h = t_new − t_old`,
-/// with Hairer's `CONTD5` coefficients. It is 4th-order accurate, matches
-/// `y_old` and `y_new` exactly and its derivative matches `f(t_old, y_old)` and
-/// `f(t_new, y_new)`, so it is C¹ across steps. Meant for `t` in
-/// `[t_old, t_new]`; outside it extrapolates.
+/// With `θ = (t − t_old)/h`, `h = t_new − t_old`, `θ₁ = 1 − θ` and coefficient
+/// vectors `c0 = y_old, c1, …, cm`, it is the nested form of Hairer's codes:
+///
+/// ```text
+/// y(t_old + θ h) = c0 + θ (c1 + θ₁ (c2 + θ (c3 + θ₁ (c4 + …))))
+/// ```
+///
+/// (`m = 4`, `CONTD5`, for [`crate::Method::DormandPrince54`], 4th-order
+/// accurate; `m = 7`, `CONTD8`, for [`crate::Method::Dop853`], 7th-order
+/// accurate). It matches `y_old` and `y_new` exactly and its derivative matches
+/// `f(t_old, y_old)` and `f(t_new, y_new)`, so it is C¹ across steps. Meant for
+/// `t` in `[t_old, t_new]`; outside it extrapolates.
 #[derive(Debug, Clone, Copy)]
 pub struct Interpolant<'a> {
     pub(crate) t_old: f64,
     pub(crate) t_new: f64,
     pub(crate) n: usize,
-    /// `r1 | r2 | r3 | r4 | r5`, each of length `n`.
+    /// `c0 | c1 | … | cm`, each of length `n`.
     pub(crate) coeffs: &'a [f64],
     pub(crate) y_new: &'a [f64],
 }
@@ -48,6 +55,25 @@ impl<'a> Interpolant<'a> {
         (t - self.t_old) / (self.t_new - self.t_old)
     }
 
+    /// The number `m` of coefficient vectors after `y_old`.
+    #[inline]
+    fn terms(&self) -> usize {
+        self.coeffs.len() / self.n - 1
+    }
+
+    /// Component `i` at `θ`: the nested form evaluated from the inside out
+    /// (factor `θ` on odd levels, `1 − θ` on even ones).
+    #[inline]
+    fn value_at(&self, i: usize, th: f64) -> f64 {
+        let (n, c) = (self.n, self.coeffs);
+        let mut acc = 0.0;
+        for k in (1..=self.terms()).rev() {
+            let g = if k % 2 == 1 { th } else { 1.0 - th };
+            acc = g * (c[k * n + i] + acc);
+        }
+        c[i] + acc
+    }
+
     /// Component `i` of the interpolated state at time `t` (s). `None` if
     /// `i ≥ dim()`. At `t == t_new` it returns `y_new` exactly.
     pub fn component(&self, i: usize, t: f64) -> Option<f64> {
@@ -57,58 +83,58 @@ impl<'a> Interpolant<'a> {
         if t == self.t_new {
             return Some(self.y_new[i]);
         }
-        let th = self.theta(t);
-        let th1 = 1.0 - th;
-        let n = self.n;
-        let c = self.coeffs;
-        Some(
-            c[i] + th
-                * (c[n + i] + th1 * (c[2 * n + i] + th * (c[3 * n + i] + th1 * c[4 * n + i]))),
-        )
+        Some(self.value_at(i, self.theta(t)))
     }
 
     /// Writes the interpolated state at time `t` (s) into `out`. Writes
     /// `min(out.len(), dim())` components. At `t == t_new` it copies `y_new`
     /// exactly.
     pub fn eval(&self, t: f64, out: &mut [f64]) {
-        let n = self.n;
         if t == self.t_new {
             for (o, y) in out.iter_mut().zip(self.y_new) {
                 *o = *y;
             }
             return;
         }
+        let (n, c) = (self.n, self.coeffs);
         let th = self.theta(t);
-        let th1 = 1.0 - th;
-        let (r1, rest) = self.coeffs.split_at(n);
-        let (r2, rest) = rest.split_at(n);
-        let (r3, rest) = rest.split_at(n);
-        let (r4, r5) = rest.split_at(n);
-        for (i, o) in out.iter_mut().enumerate().take(n) {
-            *o = r1[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])));
+        let len = n.min(out.len());
+        let out = &mut out[..len];
+        // The nested form level by level over all components (each level a
+        // vectorisable pass), the same operations per component as `value_at`.
+        out.fill(0.0);
+        for k in (1..=self.terms()).rev() {
+            let g = if k % 2 == 1 { th } else { 1.0 - th };
+            for (o, &ck) in out.iter_mut().zip(&c[k * n..]) {
+                *o = g * (ck + *o);
+            }
+        }
+        for (o, &c0) in out.iter_mut().zip(c) {
+            *o += c0;
         }
     }
 
     /// Writes the time derivative of the interpolant at `t` (s) into `out`
     /// (state units per second); `min(out.len(), dim())` components.
     pub fn eval_derivative(&self, t: f64, out: &mut [f64]) {
-        let n = self.n;
+        let (n, c) = (self.n, self.coeffs);
         let h = self.t_new - self.t_old;
         let th = self.theta(t);
-        let th1 = 1.0 - th;
-        let (_, rest) = self.coeffs.split_at(n);
-        let (r2, rest) = rest.split_at(n);
-        let (r3, rest) = rest.split_at(n);
-        let (r4, r5) = rest.split_at(n);
         for (i, o) in out.iter_mut().enumerate().take(n) {
-            // Differentiate the nested form from the inside out (d/dθ).
-            let p = r4[i] + th1 * r5[i];
-            let dp = -r5[i];
-            let q = r3[i] + th * p;
-            let dq = p + th * dp;
-            let s = r2[i] + th1 * q;
-            let ds = -q + th1 * dq;
-            *o = (s + th * ds) / h;
+            // Inside out: p_k = g_k (c_k + p_{k+1}), so
+            // p_k' = g_k' (c_k + p_{k+1}) + g_k p_{k+1}' with g' = ±1 (d/dθ).
+            let (mut p, mut dp) = (0.0, 0.0);
+            for k in (1..=self.terms()).rev() {
+                let (g, dg) = if k % 2 == 1 {
+                    (th, 1.0)
+                } else {
+                    (1.0 - th, -1.0)
+                };
+                let inner = c[k * n + i] + p;
+                dp = dg * inner + g * dp;
+                p = g * inner;
+            }
+            *o = dp / h;
         }
     }
 }

@@ -1,4 +1,4 @@
-//! Adaptive explicit Runge–Kutta integration (Dormand–Prince 5(4)) for the hps time-domain models.
+//! Adaptive explicit Runge–Kutta integration (Dormand–Prince 5(4) and DOP853) for the hps time-domain models.
 //!
 //! The crate solves the initial-value problem
 //!
@@ -6,11 +6,19 @@
 //! dy/dt = f(t, y),   y(t0) = y0,   t0 ≤ t ≤ t_end,
 //! ```
 //!
-//! with the Dormand–Prince 5(4) pair (Hairer, Nørsett & Wanner, *Solving ODEs I*,
-//! §II.4–II.6, code `dopri5`): local extrapolation (the 5th-order solution is
-//! propagated), FSAL, the embedded 4th-order error estimate, a PI
-//! (Gustafsson/Hairer) step-size controller, Hairer's automatic initial step and
-//! Shampine's 4th-order continuous extension for dense output.
+//! with one of two embedded pairs ([`Method`]), both with local extrapolation,
+//! FSAL, a PI (Gustafsson/Hairer) step-size controller, Hairer's automatic
+//! initial step and a continuous extension for dense output:
+//! - the Dormand–Prince 5(4) pair (Hairer, Nørsett & Wanner, *Solving ODEs I*,
+//!   §II.4–II.6, code `dopri5`): the embedded 4th-order error estimate and
+//!   Shampine's 4th-order dense output;
+//! - DOP853 (*ibid.* §II.10, code `dop853`): order 8, the combined 5th/3rd-order
+//!   error estimate and a 7th-order dense output. On smooth problems at the
+//!   tolerances of vehicle simulation (1e-7) it needs about half the
+//!   evaluations (hps-study's linear road runs use it). The nonlinear runs
+//!   stay on Dormand–Prince: the orifice valves' flow reversals (a square-root
+//!   law near zero flow) reject a fifth to a third of its steps, and it took
+//!   1.3–1.5 times Dormand–Prince's evaluations there (BENCHMARKS.md).
 //!
 //! What this crate adds for vehicle simulation, and what the crates checked in
 //! `shared/CRATES.md` lacked:
@@ -57,7 +65,11 @@
 //! ```
 
 mod dense;
+mod dop853;
+mod dop853_tableau;
+mod dopri5;
 mod observer;
+mod pair;
 mod settings;
 mod solver;
 mod system;
@@ -67,6 +79,6 @@ pub use dense::Interpolant;
 pub use observer::{
     AcceptedStep, Control, NoObserver, Observer, SampleClock, SampleObserver, SampleTimesError,
 };
-pub use settings::{Settings, SettingsError, Tolerance};
+pub use settings::{Method, Settings, SettingsError, Tolerance};
 pub use solver::{integrate, IntegrationError, Outcome, Stats, Status};
 pub use system::OdeSystem;

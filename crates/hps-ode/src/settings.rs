@@ -70,14 +70,31 @@ impl From<Vec<f64>> for Tolerance {
     }
 }
 
+/// The Runge–Kutta pair of a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Method {
+    /// Dormand–Prince 5(4), 7 stages with FSAL (6 evaluations per step),
+    /// 4th-order dense output (Hairer's `dopri5`).
+    #[default]
+    DormandPrince54,
+    /// DOP853, order 8, 12 stages with FSAL (12 evaluations per step, 3 more
+    /// for the 7th-order dense output of an accepted step; Hairer's `dop853`).
+    Dop853,
+}
+
 /// Settings of [`crate::integrate`]. Every field has a documented default
-/// ([`Settings::default`]).
+/// ([`Settings::default`]); [`Settings::for_method`] gives the defaults of
+/// Hairer's code for each pair.
 ///
-/// The error test of a step accepts it when
-/// `sqrt(mean_i (e_i / sc_i)²) ≤ 1`, with `sc_i = atol_i + rtol_i max(|y_i|, |y_new,i|)`
-/// and `e_i` the difference between the embedded 5th- and 4th-order solutions.
+/// The error test of a step accepts it when its error measure is ≤ 1, with
+/// `sc_i = atol_i + rtol_i max(|y_i|, |y_new,i|)`: for Dormand–Prince
+/// `sqrt(mean_i (e_i / sc_i)²)`, `e_i` the difference between the embedded 5th-
+/// and 4th-order solutions; for DOP853 Hairer's `|h| E5² / sqrt(n (E5² + 0.01 E3²))`,
+/// `E5`, `E3` the scaled 2-norms of the 5th- and 3rd-order estimates per unit step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Settings {
+    /// The pair. Default [`Method::DormandPrince54`].
+    pub method: Method,
     /// Relative tolerance (dimensionless, ≥ 0, finite). Default `1e-6`.
     pub rtol: Tolerance,
     /// Absolute tolerance, in the units of each state component (> 0, finite:
@@ -103,7 +120,8 @@ pub struct Settings {
     pub max_factor: f64,
     /// PI-controller (Gustafsson / Hairer "Lund stabilisation") exponent β on
     /// the previous error (in [0, 0.2]); the current error gets exponent
-    /// `0.2 − 0.75 β`. `0` gives the classical I-controller. Default `0.04`.
+    /// `0.2 − 0.75 β` (Dormand–Prince) or `1/8 − 0.2 β` (DOP853). `0` gives the
+    /// classical I-controller. Default `0.04`.
     pub beta: f64,
     /// Ratio new step / old step after a trial step whose right-hand side was
     /// not finite (in (0, 1)). Default `0.25`.
@@ -113,6 +131,7 @@ pub struct Settings {
 impl Default for Settings {
     fn default() -> Self {
         Self {
+            method: Method::DormandPrince54,
             rtol: Tolerance::Scalar(1e-6),
             atol: Tolerance::Scalar(1e-9),
             max_step: f64::INFINITY,
@@ -128,6 +147,22 @@ impl Default for Settings {
 }
 
 impl Settings {
+    /// The defaults of Hairer's code for `method`: those of
+    /// [`Settings::default`] for Dormand–Prince (`dopri5`); for DOP853
+    /// (`dop853`) the step ratio limits 1/3 and 6 and β = 0.
+    pub fn for_method(method: Method) -> Self {
+        match method {
+            Method::DormandPrince54 => Self::default(),
+            Method::Dop853 => Self {
+                method,
+                min_factor: 1.0 / 3.0,
+                max_factor: 6.0,
+                beta: 0.0,
+                ..Self::default()
+            },
+        }
+    }
+
     /// Default settings with the given scalar tolerances (`rtol` dimensionless,
     /// `atol` in state units).
     pub fn with_tolerances(rtol: f64, atol: f64) -> Self {

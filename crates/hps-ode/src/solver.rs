@@ -1,10 +1,12 @@
-//! The Dormand–Prince 5(4) step loop: error test, PI step-size control, breakpoints and recovery from non-finite trial steps.
+//! The step loop shared by both pairs: error test, PI step-size control, breakpoints and recovery from non-finite trial steps.
 
 use crate::dense::Interpolant;
+use crate::dop853::Dop853;
+use crate::dopri5::Dopri5;
 use crate::observer::{AcceptedStep, Control, Observer};
-use crate::settings::{Settings, SettingsError};
+use crate::pair::{eval, Pair};
+use crate::settings::{Method, Settings, SettingsError};
 use crate::system::OdeSystem;
-use crate::tableau::*;
 
 /// How a run ended. None of these is an error: invalid input is reported as
 /// an [`IntegrationError`] before any step.
@@ -173,21 +175,46 @@ where
         prev = value;
     }
     settings.validate(n)?;
+    match settings.method {
+        Method::DormandPrince54 => {
+            run::<Dopri5, S, O>(system, t0, y0, t_end, breakpoints, settings, observer)
+        }
+        Method::Dop853 => {
+            run::<Dop853, S, O>(system, t0, y0, t_end, breakpoints, settings, observer)
+        }
+    }
+}
 
+/// The step loop of [`integrate`] with the pair `P`, on validated input.
+fn run<P, S, O>(
+    system: &mut S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    breakpoints: &[f64],
+    settings: &Settings,
+    observer: &mut O,
+) -> Result<Outcome, IntegrationError<S::Error>>
+where
+    P: Pair,
+    S: OdeSystem + ?Sized,
+    O: Observer + ?Sized,
+{
+    let n = y0.len();
     // Time resolution: steps below this cannot advance t reliably.
     let h_min = (4.0 * f64::EPSILON * t0.abs().max(t_end.abs())).max(f64::MIN_POSITIVE);
-    let expo1 = 0.2 - 0.75 * settings.beta;
+    let expo1 = 1.0 / f64::from(P::ORDER) - P::BETA_WEIGHT * settings.beta;
     let grow_limit = 1.0 / settings.max_factor;
     let shrink_limit = 1.0 / settings.min_factor;
 
-    let mut w = Work::new(y0);
+    let mut w = Work::<P>::new(y0);
     let mut stats = Stats::default();
     let mut t = t0;
 
-    if !eval(system, t, &w.y, &mut w.k1, &mut stats)? {
+    if !eval(system, t, &w.y, w.pair.f0_mut(), &mut stats)? {
         return Err(IntegrationError::NonFiniteDerivative { t });
     }
-    system.accepted(t, &w.y, &w.k1);
+    system.accepted(t, &w.y, w.pair.f0());
     if observer.start(t0, &w.y) == Control::Stop {
         return Ok(w.finish(Status::StoppedByObserver, t, stats, 0.0));
     }
@@ -231,15 +258,25 @@ where
         }
         let t_new = if lands { seg_end } else { t + h };
 
-        let err = match attempt(system, t, h, t_new, &mut w, settings, &mut stats)? {
-            Some(e) if e.is_finite() => e,
-            _ => {
-                stats.rejected += 1;
-                stats.nonfinite_rejections += 1;
-                h *= settings.nonfinite_factor;
-                rejected_last = true;
-                continue;
-            }
+        let trial = w
+            .pair
+            .attempt(system, t, h, t_new, &w.y, &mut w.y1, settings, &mut stats)?;
+        // A passed error test still needs the step's completion (the end
+        // derivative and, for DOP853, the dense-output stages) to be finite.
+        let err = match trial {
+            Some(e) if e.is_finite() && e > 1.0 => Some(e),
+            Some(e) if e.is_finite() => w
+                .pair
+                .complete(system, t, h, t_new, &w.y, &w.y1, &mut w.coeffs, &mut stats)?
+                .then_some(e),
+            _ => None,
+        };
+        let Some(err) = err else {
+            stats.rejected += 1;
+            stats.nonfinite_rejections += 1;
+            h *= settings.nonfinite_factor;
+            rejected_last = true;
+            continue;
         };
 
         let fac11 = err.powf(expo1);
@@ -250,9 +287,8 @@ where
             facold = err.max(1e-4);
             stats.accepted += 1;
 
-            w.dense_coefficients(h);
             std::mem::swap(&mut w.y, &mut w.y1);
-            std::mem::swap(&mut w.k1, &mut w.k7); // FSAL
+            w.pair.hand_over(); // FSAL
             let at_breakpoint = lands && seg_is_breakpoint;
             let control = observer.step(&AcceptedStep {
                 t_old: t,
@@ -272,7 +308,7 @@ where
             if control == Control::Stop {
                 return Ok(w.finish(Status::StoppedByObserver, t, stats, last_step));
             }
-            system.accepted(t, &w.y, &w.k1);
+            system.accepted(t, &w.y, w.pair.f0());
             if rejected_last {
                 // Do not grow right after a rejection (Hairer).
                 h_new = h_new.min(h);
@@ -285,10 +321,10 @@ where
                 // Restart: the input's derivative jumps here, so neither the
                 // FSAL stage nor the controller history is valid.
                 stats.restarts += 1;
-                if !eval(system, t, &w.y, &mut w.k1, &mut stats)? {
+                if !eval(system, t, &w.y, w.pair.f0_mut(), &mut stats)? {
                     return Err(IntegrationError::NonFiniteDerivative { t });
                 }
-                system.accepted(t, &w.y, &w.k1);
+                system.accepted(t, &w.y, w.pair.f0());
                 (seg_end, seg_is_breakpoint) = next_segment(t);
                 facold = 1e-4;
                 let h_init = initial_step(system, t, t_end, &mut w, settings, &mut stats)?;
@@ -304,64 +340,24 @@ where
 }
 
 /// Work storage of one run, allocated once.
-struct Work {
+struct Work<P> {
     n: usize,
     y: Vec<f64>,
     y1: Vec<f64>,
-    ys: Vec<f64>,
-    k1: Vec<f64>,
-    k2: Vec<f64>,
-    k3: Vec<f64>,
-    k4: Vec<f64>,
-    k5: Vec<f64>,
-    k6: Vec<f64>,
-    k7: Vec<f64>,
-    /// Dense-output coefficients `r1..r5`, each of length `n`.
+    /// Dense-output coefficients `y_old, c1 … cm`, each of length `n`.
     coeffs: Vec<f64>,
+    pair: P,
 }
 
-impl Work {
+impl<P: Pair> Work<P> {
     fn new(y0: &[f64]) -> Self {
         let n = y0.len();
-        let z = || vec![0.0; n];
         Self {
             n,
             y: y0.to_vec(),
-            y1: z(),
-            ys: z(),
-            k1: z(),
-            k2: z(),
-            k3: z(),
-            k4: z(),
-            k5: z(),
-            k6: z(),
-            k7: z(),
-            coeffs: vec![0.0; 5 * n],
-        }
-    }
-
-    /// Hairer's `CONTD5` coefficients for the step of size `h` from `y` to `y1`.
-    fn dense_coefficients(&mut self, h: f64) {
-        let n = self.n;
-        let (r1, rest) = self.coeffs.split_at_mut(n);
-        let (r2, rest) = rest.split_at_mut(n);
-        let (r3, rest) = rest.split_at_mut(n);
-        let (r4, r5) = rest.split_at_mut(n);
-        let ends = self.y.iter().zip(&self.y1);
-        let slopes = (self.k1.iter().zip(&self.k3).zip(&self.k4))
-            .zip(self.k5.iter().zip(&self.k6).zip(&self.k7));
-        let rows = (r1.iter_mut().zip(r2.iter_mut()))
-            .zip(r3.iter_mut().zip(r4.iter_mut()).zip(r5.iter_mut()));
-        for (((&y, &y1), (((&k1, &k3), &k4), ((&k5, &k6), &k7))), ((c1, c2), ((c3, c4), c5))) in
-            ends.zip(slopes).zip(rows)
-        {
-            let ydiff = y1 - y;
-            let bspl = h * k1 - ydiff;
-            *c1 = y;
-            *c2 = ydiff;
-            *c3 = bspl;
-            *c4 = ydiff - h * k7 - bspl;
-            *c5 = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
+            y1: vec![0.0; n],
+            coeffs: vec![0.0; (1 + P::DENSE_TERMS) * n],
+            pair: P::new(n),
         }
     }
 
@@ -376,117 +372,27 @@ impl Work {
     }
 }
 
-/// One right-hand-side evaluation; `Ok(false)` if `dy` is not all finite.
-fn eval<S: OdeSystem + ?Sized>(
-    system: &mut S,
-    t: f64,
-    y: &[f64],
-    dy: &mut [f64],
-    stats: &mut Stats,
-) -> Result<bool, IntegrationError<S::Error>> {
-    stats.rhs_evaluations += 1;
-    system
-        .rhs(t, y, dy)
-        .map_err(|source| IntegrationError::Rhs { t, source })?;
-    Ok(dy.iter().all(|v| v.is_finite()))
-}
-
-/// One trial step from `(t, y, k1)` of size `h` ending at `t_new`. Leaves the
-/// 5th-order solution in `y1`, its derivative in `k7`, and returns the scaled
-/// RMS error, or `None` as soon as a stage is not finite.
-fn attempt<S: OdeSystem + ?Sized>(
-    system: &mut S,
-    t: f64,
-    h: f64,
-    t_new: f64,
-    w: &mut Work,
-    settings: &Settings,
-    stats: &mut Stats,
-) -> Result<Option<f64>, IntegrationError<S::Error>> {
-    // Each stage's combination is a zip over whole slices (no bounds checks,
-    // so it vectorises), in the same operation order as the tableau reads.
-    let n = w.n;
-    for ((ys, &y), &k1) in w.ys.iter_mut().zip(&w.y).zip(&w.k1) {
-        *ys = y + h * A21 * k1;
-    }
-    if !eval(system, t + C2 * h, &w.ys, &mut w.k2, stats)? {
-        return Ok(None);
-    }
-    for (((ys, &y), &k1), &k2) in w.ys.iter_mut().zip(&w.y).zip(&w.k1).zip(&w.k2) {
-        *ys = y + h * (A31 * k1 + A32 * k2);
-    }
-    if !eval(system, t + C3 * h, &w.ys, &mut w.k3, stats)? {
-        return Ok(None);
-    }
-    let stage = w.ys.iter_mut().zip(&w.y).zip(&w.k1).zip(&w.k2).zip(&w.k3);
-    for ((((ys, &y), &k1), &k2), &k3) in stage {
-        *ys = y + h * (A41 * k1 + A42 * k2 + A43 * k3);
-    }
-    if !eval(system, t + C4 * h, &w.ys, &mut w.k4, stats)? {
-        return Ok(None);
-    }
-    let stage =
-        w.ys.iter_mut()
-            .zip(&w.y)
-            .zip(&w.k1)
-            .zip(&w.k2)
-            .zip(&w.k3)
-            .zip(&w.k4);
-    for (((((ys, &y), &k1), &k2), &k3), &k4) in stage {
-        *ys = y + h * (A51 * k1 + A52 * k2 + A53 * k3 + A54 * k4);
-    }
-    if !eval(system, t + C5 * h, &w.ys, &mut w.k5, stats)? {
-        return Ok(None);
-    }
-    let stage = (w.ys.iter_mut().zip(&w.y))
-        .zip(w.k1.iter().zip(&w.k2))
-        .zip(w.k3.iter().zip(&w.k4).zip(&w.k5));
-    for (((ys, &y), (&k1, &k2)), ((&k3, &k4), &k5)) in stage {
-        *ys = y + h * (A61 * k1 + A62 * k2 + A63 * k3 + A64 * k4 + A65 * k5);
-    }
-    if !eval(system, t_new, &w.ys, &mut w.k6, stats)? {
-        return Ok(None);
-    }
-    let stage = (w.y1.iter_mut().zip(&w.y))
-        .zip(w.k1.iter().zip(&w.k3))
-        .zip(w.k4.iter().zip(&w.k5).zip(&w.k6));
-    for (((y1, &y), (&k1, &k3)), ((&k4, &k5), &k6)) in stage {
-        *y1 = y + h * (A71 * k1 + A73 * k3 + A74 * k4 + A75 * k5 + A76 * k6);
-    }
-    if !eval(system, t_new, &w.y1, &mut w.k7, stats)? {
-        return Ok(None);
-    }
-    let mut sum = 0.0;
-    let stages = (w.k1.iter().zip(&w.k3).zip(&w.k4))
-        .zip(w.k5.iter().zip(&w.k6).zip(&w.k7))
-        .zip(w.y.iter().zip(&w.y1));
-    for (i, ((((&k1, &k3), &k4), ((&k5, &k6), &k7)), (&y, &y1))) in stages.enumerate() {
-        let e = h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6 + E7 * k7);
-        let sc = settings.atol.at(i) + settings.rtol.at(i) * y.abs().max(y1.abs());
-        sum += (e / sc) * (e / sc);
-    }
-    Ok(Some((sum / n as f64).sqrt()))
-}
-
-/// Initial step estimate at `(t, y, k1)` (Hairer's `hinit`, with RMS norms as
-/// in Hairer–Nørsett–Wanner §II.4), capped by `max_step` and by `t_end − t`.
-/// Uses `ys` and `k2` as scratch.
-fn initial_step<S: OdeSystem + ?Sized>(
+/// Initial step estimate at `(t, y, f0)` (Hairer's `hinit`, with RMS norms as
+/// in Hairer–Nørsett–Wanner §II.4, for the pair's order), capped by
+/// `max_step` and by `t_end − t`. Uses the pair's scratch vectors.
+fn initial_step<P: Pair, S: OdeSystem + ?Sized>(
     system: &mut S,
     t: f64,
     t_end: f64,
-    w: &mut Work,
+    w: &mut Work<P>,
     settings: &Settings,
     stats: &mut Stats,
 ) -> Result<f64, IntegrationError<S::Error>> {
     let n = w.n;
+    let y = &w.y;
+    let (ys, k2, f0) = w.pair.scratch();
     let cap = settings.max_step.min(t_end - t);
     let scale = |i: usize, y: f64| settings.atol.at(i) + settings.rtol.at(i) * y.abs();
     let (mut d0, mut d1) = (0.0, 0.0);
     for i in 0..n {
-        let sc = scale(i, w.y[i]);
-        d0 += (w.y[i] / sc).powi(2);
-        d1 += (w.k1[i] / sc).powi(2);
+        let sc = scale(i, y[i]);
+        d0 += (y[i] / sc).powi(2);
+        d1 += (f0[i] / sc).powi(2);
     }
     let d0 = (d0 / n as f64).sqrt();
     let d1 = (d1 / n as f64).sqrt();
@@ -501,9 +407,9 @@ fn initial_step<S: OdeSystem + ?Sized>(
     let mut finite = false;
     for _ in 0..30 {
         for i in 0..n {
-            w.ys[i] = w.y[i] + h0 * w.k1[i];
+            ys[i] = y[i] + h0 * f0[i];
         }
-        if eval(system, t + h0, &w.ys, &mut w.k2, stats)? {
+        if eval(system, t + h0, ys, k2, stats)? {
             finite = true;
             break;
         }
@@ -514,14 +420,14 @@ fn initial_step<S: OdeSystem + ?Sized>(
     }
     let mut d2 = 0.0;
     for i in 0..n {
-        d2 += ((w.k2[i] - w.k1[i]) / scale(i, w.y[i])).powi(2);
+        d2 += ((k2[i] - f0[i]) / scale(i, y[i])).powi(2);
     }
     let d2 = (d2 / n as f64).sqrt() / h0;
     let dmax = d1.max(d2);
     let h1 = if dmax <= 1e-15 {
         (h0 * 1e-3).max(1e-6)
     } else {
-        (0.01 / dmax).powf(1.0 / 5.0)
+        (0.01 / dmax).powf(1.0 / f64::from(P::ORDER))
     };
     Ok((100.0 * h0).min(h1).min(cap))
 }

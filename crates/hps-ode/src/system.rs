@@ -39,6 +39,16 @@ pub trait OdeSystem {
     fn accepted(&mut self, t: f64, y: &[f64], dy: &[f64]) {
         let _ = (t, y, dy);
     }
+
+    /// Called right after a finite evaluation of `f` at a trial step's end
+    /// point `(t_new, y_new)`: in every trial step for Dormand–Prince (the end
+    /// point is evaluated before the error test), once the error test passed
+    /// for DOP853 (whose dense-output stages are evaluated after it). So when
+    /// the observer sees an accepted step, the last call of this method was
+    /// for that step's end point, and a system may keep what it computed there
+    /// (internal forces, flows) for the observer without evaluating again.
+    /// The default does nothing.
+    fn end_point_evaluated(&mut self) {}
 }
 
 impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
@@ -54,5 +64,9 @@ impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
 
     fn accepted(&mut self, t: f64, y: &[f64], dy: &[f64]) {
         (**self).accepted(t, y, dy)
+    }
+
+    fn end_point_evaluated(&mut self) {
+        (**self).end_point_evaluated()
     }
 }

@@ -351,10 +351,15 @@ fn warnings(
 struct Driven<'a, R> {
     model: &'a Model,
     road: &'a AxleInputs<R>,
-    /// Shared with the recorder: after an accepted step the integrator's last
-    /// evaluation was at (t_new, y_new) (the FSAL stage of Dormand–Prince),
-    /// so the recorder reads events and extremes there without evaluating again.
-    ws: Rc<RefCell<Internals>>,
+    /// The workspace of every evaluation (boxed, so that exchanging it with
+    /// `end` moves two pointers).
+    ws: Rc<RefCell<Box<Internals>>>,
+    /// For the integrator's copy: the internals of the last evaluation at a
+    /// step's end point (t_new, y_new), exchanged out of `ws` when the
+    /// integrator says so ([`hps_ode::OdeSystem::end_point_evaluated`]) and
+    /// shared with the recorder, which reads events and extremes there
+    /// without evaluating again.
+    end: Option<Rc<RefCell<Box<Internals>>>>,
     inputs: Vec<RoadInput>,
     zr: Vec<f64>,
     zr_dot: Vec<f64>,
@@ -370,7 +375,7 @@ impl<'a, R: RoadProfile> Driven<'a, R> {
     fn new(
         model: &'a Model,
         road: &'a AxleInputs<R>,
-        ws: Rc<RefCell<Internals>>,
+        ws: Rc<RefCell<Box<Internals>>>,
         weighting: Rc<RefCell<Weighting>>,
     ) -> Self {
         let na = model.axles.len();
@@ -379,6 +384,7 @@ impl<'a, R: RoadProfile> Driven<'a, R> {
             model,
             road,
             ws,
+            end: None,
             inputs: vec![RoadInput::default(); na],
             zr: vec![0.0; na],
             zr_dot: vec![0.0; na],
@@ -427,6 +433,13 @@ impl<R: RoadProfile> hps_ode::OdeSystem for Driven<'_, R> {
     fn accepted(&mut self, t: f64, y: &[f64], dy: &[f64]) {
         self.weighting.borrow_mut().advance(t, y, dy);
     }
+    fn end_point_evaluated(&mut self) {
+        if let Some(end) = &self.end {
+            let (mut ws, mut end) = (self.ws.borrow_mut(), end.borrow_mut());
+            std::mem::swap(&mut *ws, &mut *end);
+            ws.exchange_warm_start(&mut end);
+        }
+    }
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
         match self.eval(t, x, dx) {
             // A trial stage that empties a gas volume is outside the model's
@@ -445,7 +458,7 @@ struct Recorder<'a, R> {
     /// The recorder's own copy of the driven model, for the samples.
     sys: Driven<'a, R>,
     /// The integrator's workspace (see [`Driven::ws`]).
-    last: Rc<RefCell<Internals>>,
+    last: Rc<RefCell<Box<Internals>>>,
     settings: &'a SimSettings,
     next_sample: usize,
     dt: f64,
@@ -701,12 +714,12 @@ pub fn simulate_into<R: RoadProfile>(
     let (nu, nc) = (model.units.len(), model.conductors.len());
     let dt = 1.0 / settings.sample_rate_hz;
     let n_samples = sample_count(t_end, settings.sample_rate_hz);
-    let last = Rc::new(RefCell::new(model.workspace()));
+    let last = Rc::new(RefCell::new(Box::new(model.workspace())));
     let mut rec = Recorder {
         sys: Driven::new(
             model,
             road,
-            Rc::new(RefCell::new(model.workspace())),
+            Rc::new(RefCell::new(Box::new(model.workspace()))),
             Rc::clone(&weighting),
         ),
         last: Rc::clone(&last),
@@ -741,7 +754,13 @@ pub fn simulate_into<R: RoadProfile>(
     };
     let breakpoints = road.breakpoints(0.0, t_end);
     let x0 = &model.equilibrium()[..n];
-    let mut sys = Driven::new(model, road, last, weighting);
+    let mut sys = Driven::new(
+        model,
+        road,
+        Rc::new(RefCell::new(Box::new(model.workspace()))),
+        weighting,
+    );
+    sys.end = Some(last);
     let outcome = integrate(&mut sys, 0.0, x0, t_end, &breakpoints, &ode, &mut rec);
     if let Some((time, source)) = rec.sink_error.take() {
         return Err(SimError::Output { time, source });

@@ -19,7 +19,9 @@ use std::convert::Infallible;
 use hps_linear::{linearise, OutputSet, ValveLinearisation};
 use hps_metrics::{lateral_transfer, time_domain_metrics};
 use hps_model::Model;
-use hps_ode::{integrate, OdeSystem, SampleClock, SampleObserver, Settings, Status, Tolerance};
+use hps_ode::{
+    integrate, Method, OdeSystem, SampleClock, SampleObserver, Settings, Status, Tolerance,
+};
 use hps_road::{
     AxleInputs, Band, Coherence, RandomRoadSpec, RoadClass, RoadInput, RoadProfile, Speed,
 };
@@ -384,8 +386,13 @@ fn linear_run<R: RoadProfile>(
     let settings = Settings {
         rtol: Tolerance::Scalar(1e-7),
         atol: Tolerance::PerComponent(atol),
-        max_step: 5e-3,
-        ..Settings::default()
+        // The linear model is smooth, so the 8th-order pair takes about half
+        // the evaluations of Dormand–Prince here (measured on the study's
+        // road runs: 58-90 k against 118-148 k). Its steps reach about 12 ms;
+        // the band-limited road (at most 12.5 Hz at 90 km/h) has no feature
+        // shorter than 20 ms, and its ramp ends are breakpoints.
+        max_step: 2e-2,
+        ..Settings::for_method(Method::Dop853)
     };
     let row_major = |x: &faer::Mat<f64>| -> Vec<f64> {
         (0..x.nrows())

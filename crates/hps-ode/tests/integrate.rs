@@ -1,12 +1,23 @@
-//! Tests of the Dormand–Prince integrator against closed-form solutions.
+//! Tests of the integrator, with each pair (Dormand–Prince 5(4) and DOP853), against closed-form solutions.
 
 use std::convert::Infallible;
 use std::f64::consts::{E, PI};
 
 use hps_ode::{
-    integrate, AcceptedStep, Control, IntegrationError, NoObserver, OdeSystem, SampleClock,
+    integrate, AcceptedStep, Control, IntegrationError, Method, NoObserver, OdeSystem, SampleClock,
     SampleObserver, Settings, Status, Tolerance,
 };
+
+const METHODS: [Method; 2] = [Method::DormandPrince54, Method::Dop853];
+
+/// Hairer's defaults for `method` with the given tolerances.
+fn settings_for(method: Method, rtol: f64, atol: f64) -> Settings {
+    Settings {
+        rtol: Tolerance::Scalar(rtol),
+        atol: Tolerance::Scalar(atol),
+        ..Settings::for_method(method)
+    }
+}
 
 /// A system given by a closure, for tests.
 struct Sys<F> {
@@ -48,9 +59,15 @@ fn oscillator_error(t: f64, y: &[f64]) -> f64 {
 
 #[test]
 fn exponential_decay_matches_closed_form() {
+    for method in METHODS {
+        exponential_decay(method);
+    }
+}
+
+fn exponential_decay(method: Method) {
     // y' = −2y, y(0) = 1: y = exp(−2t) (closed form).
     let mut s = sys(1, |_t, y, dy| dy[0] = -2.0 * y[0]);
-    let settings = Settings::with_tolerances(1e-9, 1e-14);
+    let settings = settings_for(method, 1e-9, 1e-14);
     let mut worst: f64 = 0.0;
     let clock = SampleClock::uniform(0.0, 0.1, 51).unwrap();
     let mut obs = SampleObserver::new(clock, |t: f64, y: &[f64]| {
@@ -62,14 +79,20 @@ fn exponential_decay_matches_closed_form() {
     assert_eq!(out.t, 5.0);
     assert_eq!(obs.clock.remaining(), 0);
     // Relative error ≤ 10 × rtol along the whole run.
-    assert!(worst <= 1e-8, "relative error {worst:e}");
-    assert!(out.stats.accepted < 200, "{:?}", out.stats);
+    assert!(worst <= 1e-8, "{method:?}: relative error {worst:e}");
+    assert!(out.stats.accepted < 200, "{method:?}: {:?}", out.stats);
 }
 
 #[test]
 fn harmonic_oscillator_over_100_periods() {
+    for method in METHODS {
+        harmonic_oscillator(method);
+    }
+}
+
+fn harmonic_oscillator(method: Method) {
     let mut s = oscillator();
-    let settings = Settings::with_tolerances(1e-10, 1e-12);
+    let settings = settings_for(method, 1e-10, 1e-12);
     let out = integrate(
         &mut s,
         0.0,
@@ -83,17 +106,24 @@ fn harmonic_oscillator_over_100_periods() {
     assert_eq!(out.status, Status::Finished);
     let err = oscillator_error(100.0, &out.y);
     // Closed form cos ωt; the brief asks ≤ 1e-7 at rtol 1e-10.
-    assert!(err <= 1e-7, "error after 100 periods {err:e}");
+    assert!(err <= 1e-7, "{method:?}: error after 100 periods {err:e}");
 }
 
 #[test]
 fn global_error_is_roughly_proportional_to_tolerance() {
     // DP5 with local extrapolation: h ∝ tol^(1/5), global error ∝ h^5 ∝ tol.
+    // DOP853: h ∝ tol^(1/8), global error ∝ h^8 ∝ tol.
+    for method in METHODS {
+        proportional_to_tolerance(method);
+    }
+}
+
+fn proportional_to_tolerance(method: Method) {
     let errors: Vec<f64> = [1e-6, 1e-7, 1e-8]
         .iter()
         .map(|&tol| {
             let mut s = oscillator();
-            let settings = Settings::with_tolerances(tol, tol);
+            let settings = settings_for(method, tol, tol);
             let out = integrate(
                 &mut s,
                 0.0,
@@ -111,16 +141,22 @@ fn global_error_is_roughly_proportional_to_tolerance() {
         let ratio = pair[0] / pair[1];
         assert!(
             (5.0..=20.0).contains(&ratio),
-            "errors {errors:?}: ratio {ratio}"
+            "{method:?}: errors {errors:?}: ratio {ratio}"
         );
     }
 }
 
 #[test]
 fn dense_output_matches_closed_form_between_steps() {
+    for method in METHODS {
+        dense_output(method);
+    }
+}
+
+fn dense_output(method: Method) {
     let mut s = oscillator();
     let tol = 1e-8;
-    let settings = Settings::with_tolerances(tol, tol);
+    let settings = settings_for(method, tol, tol);
     let mut worst: f64 = 0.0;
     let mut worst_end_derivative: f64 = 0.0;
     let mut steps = 0;
@@ -147,10 +183,13 @@ fn dense_output_matches_closed_form_between_steps() {
         Control::Continue
     };
     integrate(&mut s, 0.0, &[1.0, 0.0], 3.0, &[], &settings, &mut obs).unwrap();
-    assert!(steps > 20);
+    assert!(steps > 10, "{method:?}: {steps} steps");
     // Closed form between steps within 10 × tolerance.
-    assert!(worst <= 10.0 * tol, "dense error {worst:e}");
-    assert!(worst_end_derivative <= 1e-9, "{worst_end_derivative:e}");
+    assert!(worst <= 10.0 * tol, "{method:?}: dense error {worst:e}");
+    assert!(
+        worst_end_derivative <= 1e-9,
+        "{method:?}: {worst_end_derivative:e}"
+    );
 }
 
 /// y' = −y + |t − 1|, y(0) = 0 (a kink in the input at t = 1). Exact:
@@ -165,8 +204,14 @@ fn kink_exact(t: f64) -> f64 {
 
 #[test]
 fn breakpoint_is_landed_on_exactly_and_restarts() {
+    for method in METHODS {
+        breakpoint(method);
+    }
+}
+
+fn breakpoint(method: Method) {
     let mut s = sys(1, |t, y, dy| dy[0] = -y[0] + (t - 1.0).abs());
-    let settings = Settings::with_tolerances(1e-10, 1e-12);
+    let settings = settings_for(method, 1e-10, 1e-12);
     let mut ends = Vec::new();
     let mut flagged = Vec::new();
     let mut worst: f64 = 0.0;
@@ -186,11 +231,17 @@ fn breakpoint_is_landed_on_exactly_and_restarts() {
     assert_eq!(flagged, vec![1.0]);
     assert_eq!(out.stats.restarts, 1);
     // Exact piecewise solution at every step end.
-    assert!(worst <= 1e-9, "error {worst:e}");
+    assert!(worst <= 1e-9, "{method:?}: error {worst:e}");
 }
 
 #[test]
 fn nan_from_a_too_large_trial_step_is_recovered() {
+    for method in METHODS {
+        nan_recovered(method);
+    }
+}
+
+fn nan_recovered(method: Method) {
     // y' = −y is undefined (NaN) for y ≤ 0, as a gas law would be for a
     // negative volume; a forced 20 s first step overshoots below zero.
     let mut s = sys(1, |_t, y, dy| {
@@ -198,7 +249,7 @@ fn nan_from_a_too_large_trial_step_is_recovered() {
     });
     let settings = Settings {
         initial_step: Some(20.0),
-        ..Settings::with_tolerances(1e-9, 1e-12)
+        ..settings_for(method, 1e-9, 1e-12)
     };
     let out = integrate(&mut s, 0.0, &[1.0], 10.0, &[], &settings, &mut NoObserver).unwrap();
     assert_eq!(out.status, Status::Finished);
@@ -207,7 +258,7 @@ fn nan_from_a_too_large_trial_step_is_recovered() {
     let exact = (-10.0f64).exp();
     assert!(
         (out.y[0] - exact).abs() <= 1e-8 * exact,
-        "{} vs {exact}",
+        "{method:?}: {} vs {exact}",
         out.y[0]
     );
 }
@@ -267,6 +318,12 @@ fn max_step_prevents_stepping_over_a_short_pulse() {
 
 #[test]
 fn sample_times_are_produced_exactly_once_in_order() {
+    for method in METHODS {
+        sample_times(method);
+    }
+}
+
+fn sample_times(method: Method) {
     // 200 Hz over [0, 2] s, with a breakpoint and the end on sample times, and
     // two requested times after the end.
     let mut times: Vec<f64> = (0..=400).map(|k| k as f64 / 200.0).collect();
@@ -279,7 +336,7 @@ fn sample_times_are_produced_exactly_once_in_order() {
         worst = worst.max((y[0] - kink_exact(t)).abs());
     });
     let mut s = sys(1, |t, y, dy| dy[0] = -y[0] + (t - 1.0).abs());
-    let settings = Settings::with_tolerances(1e-9, 1e-12);
+    let settings = settings_for(method, 1e-9, 1e-12);
     let out = integrate(&mut s, 0.0, &[0.0], 2.0, &[1.0], &settings, &mut obs).unwrap();
     assert_eq!(out.status, Status::Finished);
     assert_eq!(obs.clock.remaining(), 2);
@@ -288,7 +345,7 @@ fn sample_times_are_produced_exactly_once_in_order() {
     // Far fewer steps than samples: samples come from interpolation.
     assert!(out.stats.accepted < 100, "{:?}", out.stats);
     // Exact piecewise solution, within 10 × rtol.
-    assert!(worst <= 1e-8, "sample error {worst:e}");
+    assert!(worst <= 1e-8, "{method:?}: sample error {worst:e}");
 }
 
 #[test]
