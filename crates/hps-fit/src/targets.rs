@@ -407,15 +407,13 @@ fn designed(v: &Vehicle, d: &Option<Design>) -> Result<Model, String> {
     Model::new(&v).map_err(|e| e.to_string())
 }
 
-/// A target's speed, km/h, within the range of a vehicle's reference-road
-/// speed ([`hps_model::vehicle::limits::ROAD_SPEED`], m/s).
+/// A target's speed, km/h, within the range the run commands accept
+/// ([`hps_study::RUN_SPEED_KMH`], as `--speed-kmh` and `--speeds-kmh`).
 fn speed_of(what: &str, kmh: f64) -> Result<Speed, String> {
-    let l = hps_model::vehicle::limits::ROAD_SPEED;
-    if !(kmh.is_finite() && l.lo <= kmh / 3.6 && kmh / 3.6 <= l.hi) {
+    let (lo, hi) = hps_study::RUN_SPEED_KMH;
+    if !(kmh.is_finite() && lo <= kmh && kmh <= hi) {
         return Err(format!(
-            "{what} = {kmh} km/h: expected a speed from {:.1} to {:.1} km/h",
-            l.lo * 3.6,
-            l.hi * 3.6
+            "{what} = {kmh} km/h: expected a speed from {lo} to {hi} km/h"
         ));
     }
     Speed::from_kmh(kmh).map_err(|e| e.to_string())
@@ -712,6 +710,16 @@ impl Target {
                 if let Some(w) = axles {
                     if let Some(a) = w.iter().find(|a| axle_index(a).is_err()) {
                         return Err(axle_index(a).unwrap_err());
+                    }
+                }
+                // A tyre-force column of an axle the vehicle does not have
+                // means the history belongs to another vehicle (it was
+                // ignored before a hostile-input sweep found it).
+                for h in names {
+                    if let Some(a) = h.strip_prefix("F_t_").and_then(|r| r.strip_suffix("_n")) {
+                        if let Err(e) = axle_index(a) {
+                            return Err(format!("column `{h}`: {e}"));
+                        }
                     }
                 }
                 (

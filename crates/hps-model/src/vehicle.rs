@@ -354,8 +354,12 @@ pub struct Limit {
     pub unit: &'static str,
 }
 
-/// Formats a bound compactly (`1e-5`, `0.5`, `1e5`).
-fn bound(x: f64) -> String {
+/// Longest name (characters) of a vehicle, axle, unit, conductor or group.
+pub const MAX_NAME_CHARS: usize = 100;
+
+/// Formats a number for a message compactly: plain from 1e-3 to 1e4
+/// (`0.5`, `250`), else in exponent form (`1e-5`, `1e308`, not 309 digits).
+pub fn compact_number(x: f64) -> String {
     if x != 0.0 && !(1e-3..1e4).contains(&x.abs()) {
         format!("{x:e}")
     } else {
@@ -375,9 +379,14 @@ impl Limit {
 
     /// The range as text, e.g. `1 to 1e5 kg`.
     pub fn describe(&self) -> String {
-        format!("{} to {} {}", bound(self.lo), bound(self.hi), self.unit)
-            .trim_end()
-            .to_string()
+        format!(
+            "{} to {} {}",
+            compact_number(self.lo),
+            compact_number(self.hi),
+            self.unit
+        )
+        .trim_end()
+        .to_string()
     }
 
     /// Checks `v` of the element `i` (ignored for fields without `[]`).
@@ -564,6 +573,39 @@ impl Vehicle {
     }
 
     /// The full layout's axle fields: required there, absent in a half-layout file.
+    /// Every name (the vehicle's, its axles', units', conductors' and
+    /// groups') is printed on terminals and becomes CSV headers and SVG
+    /// text: 1 to [`MAX_NAME_CHARS`] characters, none of them a control
+    /// character (a newline would break a CSV header, an escape sequence
+    /// would drive the terminal; found by a hostile-input sweep).
+    fn validate_names(&self) -> Result<(), VehicleError> {
+        let check = |field: String, name: &str| {
+            let n = name.chars().count();
+            if n == 0 || n > MAX_NAME_CHARS || name.chars().any(char::is_control) {
+                return Err(bad(
+                    field,
+                    format!("{name:?}"),
+                    "a name of 1 to 100 characters without control characters (newlines, tabs, escapes)",
+                ));
+            }
+            Ok(())
+        };
+        check("name".into(), &self.name)?;
+        for (i, a) in self.axles.iter().enumerate() {
+            check(format!("axles[{i}].name"), &a.name)?;
+        }
+        for (i, u) in self.units.iter().enumerate() {
+            check(format!("units[{i}].name"), &u.name)?;
+        }
+        for (i, c) in self.conductors.iter().enumerate() {
+            check(format!("conductors[{i}].name"), &c.name)?;
+        }
+        for (i, g) in self.groups.iter().enumerate() {
+            check(format!("groups[{i}].name"), &g.name)?;
+        }
+        Ok(())
+    }
+
     fn validate_axle_layout(&self, i: usize, a: &Axle) -> Result<(), VehicleError> {
         use limits as L;
         let f = |s: &str| format!("axles[{i}].{s}");
@@ -610,6 +652,7 @@ impl Vehicle {
     /// Checks every value; the first problem found is returned.
     pub fn validate(&self) -> Result<(), VehicleError> {
         use limits as L;
+        self.validate_names()?;
         L::PITCH_INERTIA.check(0, self.body.pitch_inertia_kg_m2)?;
         match (self.layout, self.body.roll_inertia_kg_m2) {
             (Layout::Full, Some(v)) => L::ROLL_INERTIA.check(0, v)?,

@@ -205,3 +205,36 @@ proptest! {
         }
     }
 }
+
+/// Names become terminal text, CSV headers and SVG text: a control
+/// character (an escape sequence, a newline) or an empty or overlong name is
+/// refused naming the field and showing the value escaped; ordinary Unicode
+/// is kept (found by a hostile-input sweep: an escape in the vehicle name
+/// reached the terminal raw).
+#[test]
+fn names_with_control_characters_are_refused_naming_the_field() {
+    let with = |pointer: &str, name: &str| {
+        let mut v: serde_json::Value = serde_json::from_str(PAPER).unwrap();
+        *v.pointer_mut(pointer).expect("field exists") = name.into();
+        Vehicle::from_json_str(&v.to_string())
+    };
+    for (pointer, field, name, shown) in [
+        ("/name", "name", "truck\u{1b}[2J", "\"truck\\u{1b}[2J\""),
+        ("/axles/1/name", "axles[1].name", "M\nR", "\"M\\nR\""),
+        ("/units/2/name", "units[2].name", "", "\"\""),
+        (
+            "/conductors/0/name",
+            "conductors[0].name",
+            "a\tb",
+            "\"a\\tb\"",
+        ),
+        ("/groups/0/name", "groups[0].name", &"x".repeat(101), "xxxx"),
+    ] {
+        let err = with(pointer, name).unwrap_err().to_string();
+        assert!(err.contains(field), "{pointer}: {err}");
+        assert!(err.contains(shown), "{pointer}: expected {shown} in {err}");
+        assert!(!err.contains('\u{1b}') && !err.contains('\n'), "{err:?}");
+    }
+    // Unicode names are names: the paper's truck named in Turkish passes.
+    assert!(with("/name", "Üç dingilli kamyon").is_ok());
+}

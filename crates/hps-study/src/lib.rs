@@ -20,6 +20,12 @@
 
 mod design;
 mod error;
+
+/// Speeds (km/h) at which a random-road run or a spectral analysis is made on
+/// request: `simulate road --speed-kmh`, `--speeds-kmh`, and the speeds of
+/// fit targets (`table3` cells, `history`). Both ends included.
+pub const RUN_SPEED_KMH: (f64, f64) = (1.0, 200.0);
+
 mod exact;
 mod response;
 pub use response::{track_response, TrackResponse};

@@ -3,6 +3,7 @@
 
 use anyhow::{bail, Result};
 use clap::Args;
+use hps_model::vehicle::compact_number;
 use hps_model::Vehicle;
 pub use hps_study::Design;
 
@@ -14,7 +15,11 @@ pub mod lim {
     /// `--conductor-diameter-mm`, `--designs`, `--bounds-mm`.
     pub const DIAMETER_MM: Range<f64> = (0.1, 200.0, "mm");
     /// `simulate road --speed-kmh`, `--speeds-kmh`.
-    pub const ROAD_SPEED_KMH: Range<f64> = (1.0, 200.0, "km/h");
+    pub const ROAD_SPEED_KMH: Range<f64> = (
+        hps_study::RUN_SPEED_KMH.0,
+        hps_study::RUN_SPEED_KMH.1,
+        "km/h",
+    );
     /// `simulate bump --speed-kmh`.
     pub const BUMP_SPEED_KMH: Range<f64> = (0.5, 60.0, "km/h");
     pub const BUMP_HEIGHT_M: Range<f64> = (0.001, 0.5, "m");
@@ -67,9 +72,24 @@ where
 /// inside lists and pairs, which clap does not parse).
 pub fn in_range(what: &str, v: f64, (lo, hi, unit): lim::Range<f64>) -> Result<f64> {
     if !(v.is_finite() && lo <= v && v <= hi) {
-        bail!("{what} = {v}: expected a number from {lo} to {hi} {unit}");
+        let [v, lo, hi] = [v, lo, hi].map(compact_number);
+        return Err(usage(format!(
+            "{what} = {v}: expected a number from {lo} to {hi} {unit}"
+        )));
     }
     Ok(v)
+}
+
+/// A bad flag: a value outside its range, or flags that do not go together.
+/// The binary exits 2 for it, as for clap's own usage errors (a bad vehicle
+/// file or a failed run exits 1).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// A [`UsageError`] as an [`anyhow::Error`].
+pub fn usage(message: String) -> anyhow::Error {
+    UsageError(message).into()
 }
 
 /// Checks the length of one time history: `duration_s × rate_hz` samples at
@@ -96,10 +116,10 @@ pub const SIMULATE_HINT: &str = "shorten --distance-m, raise --speed-kmh or lowe
 fn check_sample_cap(what: &str, duration_s: f64, rate_hz: f64, cap: f64, hint: &str) -> Result<()> {
     let n = duration_s * rate_hz;
     if !(n.is_finite() && n <= cap) {
-        bail!(
+        return Err(usage(format!(
             "{what}: {duration_s:.0} s at {rate_hz} Hz is {n:.3e} samples; expected at most {cap:e} \
              ({hint})"
-        );
+        )));
     }
     Ok(())
 }
@@ -128,7 +148,9 @@ impl DesignArgs {
         conductor_dynamics: Option<&str>,
     ) -> Result<DesignArgs> {
         if unconnected && conductor_diameter_mm.is_some() {
-            bail!("--conductor-diameter-mm cannot be used with --unconnected");
+            return Err(usage(
+                "--conductor-diameter-mm cannot be used with --unconnected".into(),
+            ));
         }
         if let Some(d) = conductor_diameter_mm {
             in_range("--conductor-diameter-mm", d, lim::DIAMETER_MM)?;
@@ -265,4 +287,28 @@ pub fn half_layout_only(v: &Vehicle, verb: &str) -> Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A range error is a usage error (exit 2) and names the value compactly
+    /// (found by a hostile-input sweep: 1e308 was printed as its 309 digits).
+    #[test]
+    fn a_value_out_of_range_is_a_compact_usage_error() {
+        let err = in_range("--speed-kmh", 1e308, lim::ROAD_SPEED_KMH).unwrap_err();
+        assert!(err.is::<UsageError>());
+        let text = err.to_string();
+        assert!(
+            text.starts_with("--speed-kmh = 1e308: expected a number from 1 to 200 km/h"),
+            "{text}"
+        );
+        assert!(text.len() < 80, "{text}");
+        // In range: the value itself comes back.
+        assert_eq!(
+            in_range("--speed-kmh", 90.0, lim::ROAD_SPEED_KMH).unwrap(),
+            90.0
+        );
+    }
 }

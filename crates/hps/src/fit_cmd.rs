@@ -310,7 +310,9 @@ fn law_name(f: FrictionArg, d: DynamicsArg) -> (String, String) {
 
 pub fn run(a: Args) -> Result<()> {
     if a.targets.is_empty() {
-        bail!("--targets: the target set is empty: give at least one target file");
+        return Err(crate::design::usage(
+            "--targets: the target set is empty: give at least one target file".into(),
+        ));
     }
     let file = io::read_vehicle(&a.vehicle)?;
     crate::design::half_layout_only(&file, "fit")?;

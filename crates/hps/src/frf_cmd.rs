@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use hps_frf::{FrequencyGrid, FrequencyResponse, FrfEvaluator, FrfOptions};
 use hps_linear::{linearise, modes, OutputSet};
 use hps_lti::StateSpace;
@@ -411,7 +411,9 @@ pub fn file_stem(label: &str) -> String {
 /// Checks `--from-hz` and `--to-hz` together.
 fn check_band(from_hz: f64, to_hz: f64) -> Result<()> {
     if !(from_hz.is_finite() && to_hz.is_finite() && from_hz > 0.0 && to_hz > from_hz) {
-        bail!("--from-hz {from_hz} --to-hz {to_hz}: expected 0 < from < to, in Hz");
+        return Err(crate::design::usage(format!(
+            "--from-hz {from_hz} --to-hz {to_hz}: expected 0 < from < to, in Hz"
+        )));
     }
     Ok(())
 }

@@ -52,6 +52,8 @@ fn main() {
         for cause in err.chain().skip(1) {
             text += &format!("  caused by: {cause}\n");
         }
-        io::exit(1, Some(text.trim_end()));
+        // A bad flag exits 2, like clap's usage errors; anything else 1.
+        let usage = err.chain().any(|c| c.is::<hps::design::UsageError>());
+        io::exit(if usage { 2 } else { 1 }, Some(text.trim_end()));
     }
 }

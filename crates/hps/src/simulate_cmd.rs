@@ -328,7 +328,10 @@ pub fn run(which: Which) -> Result<()> {
                     );
                 }
                 if a.coherence.is_some() {
-                    bail!("--coherence applies to a synthetic road, not to a measured one (--profile-csv)");
+                    return Err(crate::design::usage(
+                        "--coherence applies to a synthetic road, not to a measured one (--profile-csv)"
+                            .into(),
+                    ));
                 }
                 let (x0, x1) = roads[0].range();
                 let track = if roads.len() == 2 {
@@ -775,6 +778,23 @@ impl Streamed<'_> {
         outln!("{}", self.caption);
         crate::out::print(&text);
         outln!("wrote {} and {}", csv_path.display(), svg_path.display());
+        // An earlier failed run's partial history of the same name is
+        // superseded by this complete one: remove it, so the folder does not
+        // hold two histories that disagree (a link or anything but a regular
+        // file is left alone).
+        let stale = std::fs::symlink_metadata(&partial_path).is_ok_and(|m| m.is_file());
+        if stale {
+            match std::fs::remove_file(&partial_path) {
+                Ok(()) => outln!(
+                    "removed {}, an earlier run's partial history",
+                    partial_path.display()
+                ),
+                Err(e) => outln!(
+                    "warning: {} is an earlier run's partial history and could not be removed: {e}",
+                    partial_path.display()
+                ),
+            }
+        }
         Ok(())
     }
 }

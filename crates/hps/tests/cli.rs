@@ -148,8 +148,15 @@ fn bad_flags_fail_with_the_value_and_unit() {
     ] {
         let out = hps(&args);
         let err = String::from_utf8_lossy(&out.stderr);
-        // 1: a value the numerical crates reject; 2: clap's usage errors.
-        assert!(matches!(out.status.code(), Some(1 | 2)), "{args:?}: {err}");
+        // A bad flag is a usage error, exit 2 (README, "Input limits"),
+        // whether clap or hps's own check refuses it; a file that cannot be
+        // read is not, exit 1.
+        let code = if needle == "cannot read road profile" {
+            1
+        } else {
+            2
+        };
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{err}");
         assert!(
             err.to_lowercase().contains(&needle.to_lowercase()),

@@ -117,17 +117,21 @@ fn a_failed_road_run_exits_1_and_keeps_only_a_partial_history() {
     std::fs::create_dir_all(&out).unwrap();
     // A complete result of an earlier run stays as it was.
     std::fs::write(out.join("road.csv"), "earlier result").unwrap();
-    let o = hps(&[
-        "simulate",
-        "road",
-        &fixture(),
-        "--speed-kmh",
-        "60",
-        "--profile-csv",
-        s(&road),
-        "--out",
-        s(&out),
-    ]);
+    let vehicle = fixture();
+    let run = || {
+        hps(&[
+            "simulate",
+            "road",
+            &vehicle,
+            "--speed-kmh",
+            "60",
+            "--profile-csv",
+            s(&road),
+            "--out",
+            s(&out),
+        ])
+    };
+    let o = run();
     assert_failed(
         &o,
         &[
@@ -147,6 +151,18 @@ fn a_failed_road_run_exits_1_and_keeps_only_a_partial_history() {
     assert!(hidden(&out).is_empty(), "{:?}", hidden(&out));
     // No peak table from the partial history on stdout.
     assert!(!String::from_utf8_lossy(&o.stdout).contains("peak tyre force"));
+
+    // A later complete run of the same name supersedes the partial history:
+    // it is removed, and the run says so (two disagreeing histories stayed
+    // side by side before; found by a hostile-input sweep).
+    std::fs::write(&road, "distance_m,height_m\n0,0\n1,0.01\n2,0\n3,0\n").unwrap();
+    let o = run();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("an earlier run's partial history"));
+    assert!(!out.join("road.partial.csv").exists());
+    assert!(std::fs::read_to_string(out.join("road.csv"))
+        .unwrap()
+        .starts_with("time_s,"));
 }
 
 /// A valve area of 1e-9 m² at the rear unit makes the bump run stop early

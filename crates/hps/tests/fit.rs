@@ -218,22 +218,26 @@ fn bad_fit_input_is_named_and_nothing_is_written() {
         ],
         "`targets` is empty",
     );
-    // A target at a speed the vehicle cannot make (Speed: at most 300 km/h)
-    // and a target for an axle it does not have.
+    // A target at a speed outside the run commands' range (1-200 km/h, as
+    // --speeds-kmh; 250 km/h passed the reference-road range, 1.8-252 km/h,
+    // before a hostile-input sweep found the two differed) and a target for
+    // an axle it does not have.
     std::fs::write(
         d.join("fast.json"),
-        r#"{"road_class": "A", "band_cycles_per_m": [0.01, 0.5], "cells": [{"conductor_diameter_mm": 20, "speed_kmh": 900, "dlsc_percent": 3}]}"#,
+        r#"{"road_class": "A", "band_cycles_per_m": [0.01, 0.5], "cells": [{"conductor_diameter_mm": 20, "speed_kmh": 250, "dlsc_percent": 3}]}"#,
     )
     .unwrap();
-    check(
-        &[
-            "--targets",
-            &d.join("fast.json").display().to_string(),
-            "--free",
-            "oil.viscosity_pa_s",
-        ],
-        "fast.json",
-    );
+    for needle in ["fast.json", "250 km/h: expected a speed from 1 to 200 km/h"] {
+        check(
+            &[
+                "--targets",
+                &d.join("fast.json").display().to_string(),
+                "--free",
+                "oil.viscosity_pa_s",
+            ],
+            needle,
+        );
+    }
     std::fs::write(
         d.join("axle.json"),
         r#"{"bump_height_m": 0.1, "bump_length_m": 1.0, "speed_kmh": 5.0, "rows": [{"conductor_diameter_mm": 20, "axles": [{"name": "X", "peak_kn": 50}]}]}"#,
@@ -247,6 +251,28 @@ fn bad_fit_input_is_named_and_nothing_is_written() {
             "oil.viscosity_pa_s",
         ],
         "axle `X` is not in the vehicle",
+    );
+    // A history with the tyre force of an axle the vehicle does not have
+    // (it was ignored; found by a hostile-input sweep).
+    std::fs::write(
+        d.join("road.csv"),
+        "distance_m,height_m\n0,0\n10,0.01\n20,0\n",
+    )
+    .unwrap();
+    std::fs::write(d.join("h.csv"), "time_s,F_t_F_n,F_t_X_n\n0,1,2\n0.01,1,2\n").unwrap();
+    std::fs::write(
+        d.join("history.json"),
+        r#"{"description": "x", "names": [], "targets": [{"kind": "history", "file": "h.csv", "road": "road.csv", "speed_kmh": 20, "design": 20}]}"#,
+    )
+    .unwrap();
+    check(
+        &[
+            "--targets",
+            &d.join("history.json").display().to_string(),
+            "--free",
+            "oil.viscosity_pa_s",
+        ],
+        "column `F_t_X_n`: axle `X` is not in the vehicle",
     );
     // Observed values no truck shows (found by a hostile-input sweep: 1e308
     // Hz "converged" and wrote the files; -1 Hz blamed the derived sigma).
