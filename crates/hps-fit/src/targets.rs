@@ -407,10 +407,11 @@ fn designed(v: &Vehicle, d: &Option<Design>) -> Result<Model, String> {
     Model::new(&v).map_err(|e| e.to_string())
 }
 
-/// A target's speed, km/h, within the range the run commands accept
-/// ([`hps_study::RUN_SPEED_KMH`], as `--speed-kmh` and `--speeds-kmh`).
-fn speed_of(what: &str, kmh: f64) -> Result<Speed, String> {
-    let (lo, hi) = hps_study::RUN_SPEED_KMH;
+/// A target's speed, km/h, within the range `(lo, hi)` the run commands
+/// accept for it: [`hps_study::RUN_SPEED_KMH`] for roads (as `--speed-kmh`
+/// of `simulate road` and `--speeds-kmh`), [`hps_study::BUMP_SPEED_KMH`]
+/// for a bump (as `simulate bump --speed-kmh`).
+fn speed_of(what: &str, kmh: f64, (lo, hi): (f64, f64)) -> Result<Speed, String> {
     if !(kmh.is_finite() && lo <= kmh && kmh <= hi) {
         return Err(format!(
             "{what} = {kmh} km/h: expected a speed from {lo} to {hi} km/h"
@@ -513,7 +514,7 @@ impl Target {
                 let settings = BumpSettings {
                     height_m: f.bump_height_m,
                     length_m: f.bump_length_m,
-                    speed: speed_of("speed_kmh", f.speed_kmh)?,
+                    speed: speed_of("speed_kmh", f.speed_kmh, hps_study::BUMP_SPEED_KMH)?,
                     sim: SimSettings {
                         rtol: 1e-9,
                         ..SimSettings::default()
@@ -554,7 +555,11 @@ impl Target {
                         sigma: need("sigma_percent", c.sigma_percent, default)? * 1e-2,
                         unit: "",
                     });
-                    speed_of(&format!("cell {} speed_kmh", d.label()), c.speed_kmh)?;
+                    speed_of(
+                        &format!("cell {} speed_kmh", d.label()),
+                        c.speed_kmh,
+                        hps_study::RUN_SPEED_KMH,
+                    )?;
                     cells.push((d, c.speed_kmh));
                 }
                 let settings = Table3Settings {
@@ -676,7 +681,7 @@ impl Target {
                     }
                 }
                 let d = design_of(design)?;
-                let speed = speed_of("speed_kmh", *speed_kmh)?;
+                let speed = speed_of("speed_kmh", *speed_kmh, hps_study::RUN_SPEED_KMH)?;
                 let model = designed(base, &d)?;
                 let mut idx = Vec::new();
                 for (ai, a) in base.axles.iter().enumerate() {

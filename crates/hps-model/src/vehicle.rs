@@ -572,40 +572,66 @@ impl Vehicle {
         self.units.iter().position(|u| u.name == name)
     }
 
-    /// The full layout's axle fields: required there, absent in a half-layout file.
     /// Every name (the vehicle's, its axles', units', conductors' and
-    /// groups') is printed on terminals and becomes CSV headers and SVG
-    /// text: 1 to [`MAX_NAME_CHARS`] characters, none of them a control
-    /// character (a newline would break a CSV header, an escape sequence
-    /// would drive the terminal; found by a hostile-input sweep).
+    /// groups') is printed on terminals and in SVG text: 1 to
+    /// [`MAX_NAME_CHARS`] characters, none of them a control character (a
+    /// newline would break a CSV header, an escape sequence drive the
+    /// terminal) or an invisible format or bidi character (U+200B–U+200F,
+    /// U+2028–U+202E, U+2066–U+2069, U+FEFF: they hide or reorder text). The
+    /// names of axles, units, conductors and groups are also CSV column
+    /// names (`F_t_<axle>_n`), which are not quoted: no comma or double quote
+    /// in them. Found by a hostile-input sweep.
     fn validate_names(&self) -> Result<(), VehicleError> {
-        let check = |field: String, name: &str| {
+        let invisible = |c: char| {
+            c.is_control()
+                || matches!(
+                    c,
+                    '\u{200B}'..='\u{200F}'
+                        | '\u{2028}'..='\u{202E}'
+                        | '\u{2066}'..='\u{2069}'
+                        | '\u{FEFF}'
+                )
+        };
+        let check = |field: String, name: &str, column: bool| {
             let n = name.chars().count();
-            if n == 0 || n > MAX_NAME_CHARS || name.chars().any(char::is_control) {
+            let bad_char = |c: char| invisible(c) || (column && matches!(c, ',' | '"'));
+            if n == 0 || n > MAX_NAME_CHARS || name.chars().any(bad_char) {
+                // Shown escaped ({:?}), and an overlong one cut short.
+                let shown: String = name.chars().take(40).collect();
+                let more = if n > 40 { "…" } else { "" };
+                let also = if column {
+                    ", commas or double quotes (it names CSV columns)"
+                } else {
+                    ""
+                };
                 return Err(bad(
                     field,
-                    format!("{name:?}"),
-                    "a name of 1 to 100 characters without control characters (newlines, tabs, escapes)",
+                    format!("{shown:?}{more} ({n} characters)"),
+                    &format!(
+                        "a name of 1 to {MAX_NAME_CHARS} characters without control, format or \
+                         bidi characters{also}"
+                    ),
                 ));
             }
             Ok(())
         };
-        check("name".into(), &self.name)?;
+        check("name".into(), &self.name, false)?;
         for (i, a) in self.axles.iter().enumerate() {
-            check(format!("axles[{i}].name"), &a.name)?;
+            check(format!("axles[{i}].name"), &a.name, true)?;
         }
         for (i, u) in self.units.iter().enumerate() {
-            check(format!("units[{i}].name"), &u.name)?;
+            check(format!("units[{i}].name"), &u.name, true)?;
         }
         for (i, c) in self.conductors.iter().enumerate() {
-            check(format!("conductors[{i}].name"), &c.name)?;
+            check(format!("conductors[{i}].name"), &c.name, true)?;
         }
         for (i, g) in self.groups.iter().enumerate() {
-            check(format!("groups[{i}].name"), &g.name)?;
+            check(format!("groups[{i}].name"), &g.name, true)?;
         }
         Ok(())
     }
 
+    /// The full layout's axle fields: required there, absent in a half-layout file.
     fn validate_axle_layout(&self, i: usize, a: &Axle) -> Result<(), VehicleError> {
         use limits as L;
         let f = |s: &str| format!("axles[{i}].{s}");

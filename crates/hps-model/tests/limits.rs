@@ -228,13 +228,29 @@ fn names_with_control_characters_are_refused_naming_the_field() {
             "a\tb",
             "\"a\\tb\"",
         ),
-        ("/groups/0/name", "groups[0].name", &"x".repeat(101), "xxxx"),
+        (
+            "/groups/0/name",
+            "groups[0].name",
+            &"x".repeat(101),
+            "xxxx\"… (101",
+        ),
+        (
+            "/axles/0/name",
+            "axles[0].name",
+            "front,left",
+            "\"front,left\"",
+        ),
+        ("/axles/2/name", "axles[2].name", "R\"", "\"R\\\"\""),
+        ("/name", "name", "abc\u{202e}fed", "\"abc\\u{202e}fed\""),
     ] {
         let err = with(pointer, name).unwrap_err().to_string();
         assert!(err.contains(field), "{pointer}: {err}");
         assert!(err.contains(shown), "{pointer}: expected {shown} in {err}");
         assert!(!err.contains('\u{1b}') && !err.contains('\n'), "{err:?}");
+        assert!(!err.contains('\u{202e}'), "{err:?}");
     }
-    // Unicode names are names: the paper's truck named in Turkish passes.
+    // Unicode names are names: the paper's truck named in Turkish passes,
+    // and the vehicle's own name (not a CSV column) may have a comma.
     assert!(with("/name", "Üç dingilli kamyon").is_ok());
+    assert!(with("/name", "truck (full vehicle, diagonal)").is_ok());
 }

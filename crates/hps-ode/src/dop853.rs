@@ -119,13 +119,12 @@ impl Pair for Dop853 {
             e5 += (at(E5) / sc).powi(2);
             e3 += (at(E3) / sc).powi(2);
         }
+        // Hairer's `IF (DENO.LE.0) DENO = 1`: a zero estimate is a zero
+        // error, and a NaN (overflowing stages) stays NaN, which the step
+        // loop rejects as non-finite.
         let deno = e5 + 0.01 * e3;
-        let err = if deno > 0.0 {
-            h.abs() * e5 / (n as f64 * deno).sqrt()
-        } else {
-            0.0
-        };
-        Ok(Some(err))
+        let deno = if deno <= 0.0 { 1.0 } else { deno };
+        Ok(Some(h.abs() * e5 / (n as f64 * deno).sqrt()))
     }
 
     /// `f(t_new, y1)` (the FSAL stage), the three dense-output stages and
@@ -259,11 +258,13 @@ mod tests {
     /// any coefficient drops the order to at most 7 (or far lower).
     #[test]
     fn observed_orders_are_eight_for_the_solution_and_the_dense_output() {
-        let (e1, d1) = fixed_steps(10);
-        let (e2, d2) = fixed_steps(20);
+        // 5 and 10 steps keep both errors far above rounding (10 steps:
+        // about 1e-12; 20 would be within 25 ulp of it).
+        let (e1, d1) = fixed_steps(5);
+        let (e2, d2) = fixed_steps(10);
         let order = (e1 / e2).log2();
         let dense_order = (d1 / d2).log2();
-        assert!(e2 > 1e-15, "errors must stay above rounding: {e2:e}");
+        assert!(e2 > 1e-13, "errors must stay above rounding: {e2:e}");
         assert!(order > 7.5, "solution order {order} ({e1:e} -> {e2:e})");
         assert!(
             dense_order > 7.5,

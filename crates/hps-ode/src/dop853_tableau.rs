@@ -232,7 +232,13 @@ mod tests {
     fn tableau_satisfies_row_sums_and_quadrature_conditions() {
         for (i, row) in A.iter().enumerate() {
             let s = dot(row, |_| 1.0);
-            assert!((s - C[i]).abs() < 1e-14, "row {i}: Σ a = {s}, c = {}", C[i]);
+            // Relative to the entries' magnitude (rows reach |a| ≈ 40).
+            let scale: f64 = row.iter().map(|(_, a)| a.abs()).sum::<f64>().max(1.0);
+            assert!(
+                (s - C[i]).abs() < 1e-15 * scale,
+                "row {i}: Σ a = {s}, c = {}",
+                C[i]
+            );
         }
         for k in 0..8 {
             let s = dot(B, |j| C[j].powi(k));
@@ -244,9 +250,14 @@ mod tests {
         }
         // The 9th moment must not vanish: the method is of order 8, not 9.
         assert!((dot(B, |j| C[j].powi(8)) - 1.0 / 9.0).abs() > 1e-8);
-        for (name, e) in [("E5", E5), ("E3", E3)] {
-            let s = dot(e, |_| 1.0);
-            assert!(s.abs() < 1e-14, "{name}: Σ e = {s}");
+        // The error weights are differences of two solutions of orders 8
+        // and 5 (E5) or 3 (E3), so they annihilate polynomials up to degree
+        // 4 or 2: Σ e_j c_j^k = 0 (quadrature conditions of both solutions).
+        for (name, e, degree) in [("E5", E5, 4), ("E3", E3, 2)] {
+            for k in 0..=degree {
+                let s = dot(e, |j| C[j].powi(k));
+                assert!(s.abs() < 1e-14, "{name}: Σ e c^{k} = {s}");
+            }
         }
         for (r, d) in D.iter().enumerate() {
             let s = dot(d, |_| 1.0);

@@ -33,8 +33,8 @@ pub(crate) trait Pair {
     fn scratch(&mut self) -> (&mut [f64], &mut [f64], &[f64]);
 
     /// One trial step of size `h` from `(t, y, f0)` ending at `t_new`: the
-    /// solution into `y1` and the scaled RMS error estimate, `None` as soon as
-    /// a stage is not finite.
+    /// solution into `y1` and the pair's error measure (≤ 1 passes; see
+    /// [`crate::Settings`]), `None` as soon as a stage is not finite.
     #[allow(clippy::too_many_arguments)]
     fn attempt<S: OdeSystem + ?Sized>(
         &mut self,

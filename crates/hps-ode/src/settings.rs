@@ -77,8 +77,10 @@ pub enum Method {
     /// 4th-order dense output (Hairer's `dopri5`).
     #[default]
     DormandPrince54,
-    /// DOP853, order 8, 12 stages with FSAL (12 evaluations per step, 3 more
-    /// for the 7th-order dense output of an accepted step; Hairer's `dop853`).
+    /// DOP853, order 8, 12 stages with FSAL: 11 evaluations per trial step,
+    /// and for an accepted one the end derivative (the next step's first
+    /// stage) and 3 more for the 7th-order dense output, 15 in all
+    /// (Hairer's `dop853`).
     Dop853,
 }
 

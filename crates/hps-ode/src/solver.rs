@@ -261,10 +261,13 @@ where
         let trial = w
             .pair
             .attempt(system, t, h, t_new, &w.y, &mut w.y1, settings, &mut stats)?;
-        // A passed error test still needs the step's completion (the end
-        // derivative and, for DOP853, the dense-output stages) to be finite.
+        // A passed error test still needs a finite new state (a right-hand
+        // side may stay finite where the state overflowed) and the step's
+        // completion (the end derivative and, for DOP853, the dense-output
+        // stages) to be finite.
         let err = match trial {
             Some(e) if e.is_finite() && e > 1.0 => Some(e),
+            Some(_) if !w.y1.iter().all(|v| v.is_finite()) => None,
             Some(e) if e.is_finite() => w
                 .pair
                 .complete(system, t, h, t_new, &w.y, &w.y1, &mut w.coeffs, &mut stats)?

@@ -265,14 +265,16 @@ fn nan_recovered(method: Method) {
 
 #[test]
 fn a_right_hand_side_that_stays_nan_ends_with_step_too_small() {
-    // Undefined beyond t = 1: the step shrinks to the time resolution there.
-    let mut s = sys(1, |t, _y, dy| dy[0] = if t <= 1.0 { 1.0 } else { f64::NAN });
-    let settings = Settings::default();
-    let out = integrate(&mut s, 0.0, &[0.0], 2.0, &[], &settings, &mut NoObserver).unwrap();
-    assert_eq!(out.status, Status::StepTooSmall);
-    assert!(out.t <= 1.0 && out.t > 1.0 - 1e-9, "t = {}", out.t);
-    // y = t exactly for a constant derivative.
-    assert!((out.y[0] - out.t).abs() < 1e-12);
+    for method in METHODS {
+        // Undefined beyond t = 1: the step shrinks to the time resolution there.
+        let mut s = sys(1, |t, _y, dy| dy[0] = if t <= 1.0 { 1.0 } else { f64::NAN });
+        let settings = Settings::for_method(method);
+        let out = integrate(&mut s, 0.0, &[0.0], 2.0, &[], &settings, &mut NoObserver).unwrap();
+        assert_eq!(out.status, Status::StepTooSmall);
+        assert!(out.t <= 1.0 && out.t > 1.0 - 1e-9, "t = {}", out.t);
+        // y = t exactly for a constant derivative.
+        assert!((out.y[0] - out.t).abs() < 1e-12);
+    }
 }
 
 /// A 10 ms unit pulse at t = 5 s; y' = pulse, so y(10) = 0.01 (closed form).
@@ -286,34 +288,36 @@ fn pulse(t: f64) -> f64 {
 
 #[test]
 fn max_step_prevents_stepping_over_a_short_pulse() {
-    let max_step = 0.004;
-    let settings = Settings {
-        max_step,
-        ..Settings::with_tolerances(1e-8, 1e-10)
-    };
-    let mut longest: f64 = 0.0;
-    let mut obs = |st: &AcceptedStep<'_>| {
-        longest = longest.max(st.t_new - st.t_old);
-        Control::Continue
-    };
-    let mut s = sys(1, |t, _y, dy| dy[0] = pulse(t));
-    let out = integrate(&mut s, 0.0, &[0.0], 10.0, &[], &settings, &mut obs).unwrap();
-    assert_eq!(out.status, Status::Finished);
-    // t_new − t_old is rounded at the scale of t (≤ 10 s): allow 4 ε t_end.
-    assert!(
-        longest <= max_step + 4.0 * f64::EPSILON * 10.0,
-        "longest step {longest}"
-    );
-    // The jumps are not breakpoints here, so accuracy is limited by the
-    // error control across them: 1e-7 absolute, 10 × rtol relative to 0.01.
-    assert!((out.y[0] - 0.01).abs() <= 1e-7, "y(10) = {}", out.y[0]);
+    for method in METHODS {
+        let max_step = 0.004;
+        let settings = Settings {
+            max_step,
+            ..settings_for(method, 1e-8, 1e-10)
+        };
+        let mut longest: f64 = 0.0;
+        let mut obs = |st: &AcceptedStep<'_>| {
+            longest = longest.max(st.t_new - st.t_old);
+            Control::Continue
+        };
+        let mut s = sys(1, |t, _y, dy| dy[0] = pulse(t));
+        let out = integrate(&mut s, 0.0, &[0.0], 10.0, &[], &settings, &mut obs).unwrap();
+        assert_eq!(out.status, Status::Finished);
+        // t_new − t_old is rounded at the scale of t (≤ 10 s): allow 4 ε t_end.
+        assert!(
+            longest <= max_step + 4.0 * f64::EPSILON * 10.0,
+            "longest step {longest}"
+        );
+        // The jumps are not breakpoints here, so accuracy is limited by the
+        // error control across them: 1e-7 absolute, 10 × rtol relative to 0.01.
+        assert!((out.y[0] - 0.01).abs() <= 1e-7, "y(10) = {}", out.y[0]);
 
-    // Control: without max_step the pulse is stepped over entirely, which is
-    // what this test guards against.
-    let mut s = sys(1, |t, _y, dy| dy[0] = pulse(t));
-    let free = Settings::with_tolerances(1e-8, 1e-10);
-    let out = integrate(&mut s, 0.0, &[0.0], 10.0, &[], &free, &mut NoObserver).unwrap();
-    assert_eq!(out.y[0], 0.0);
+        // Control: without max_step the pulse is stepped over entirely, which is
+        // what this test guards against.
+        let mut s = sys(1, |t, _y, dy| dy[0] = pulse(t));
+        let free = settings_for(method, 1e-8, 1e-10);
+        let out = integrate(&mut s, 0.0, &[0.0], 10.0, &[], &free, &mut NoObserver).unwrap();
+        assert_eq!(out.y[0], 0.0);
+    }
 }
 
 #[test]
@@ -350,53 +354,57 @@ fn sample_times(method: Method) {
 
 #[test]
 fn observer_can_stop_the_run() {
-    let mut s = sys(1, |_t, y, dy| dy[0] = -y[0]);
-    let mut seen = (0.0, 0.0);
-    let mut obs = |st: &AcceptedStep<'_>| {
-        seen = (st.t_new, st.y_new[0]);
-        if st.t_new >= 0.5 {
-            Control::Stop
-        } else {
-            Control::Continue
-        }
-    };
-    let out = integrate(
-        &mut s,
-        0.0,
-        &[1.0],
-        10.0,
-        &[],
-        &Settings::default(),
-        &mut obs,
-    )
-    .unwrap();
-    assert_eq!(out.status, Status::StoppedByObserver);
-    assert_eq!((out.t, out.y[0]), seen);
-    assert!(out.t >= 0.5 && out.t < 10.0);
+    for method in METHODS {
+        let mut s = sys(1, |_t, y, dy| dy[0] = -y[0]);
+        let mut seen = (0.0, 0.0);
+        let mut obs = |st: &AcceptedStep<'_>| {
+            seen = (st.t_new, st.y_new[0]);
+            if st.t_new >= 0.5 {
+                Control::Stop
+            } else {
+                Control::Continue
+            }
+        };
+        let out = integrate(
+            &mut s,
+            0.0,
+            &[1.0],
+            10.0,
+            &[],
+            &Settings::for_method(method),
+            &mut obs,
+        )
+        .unwrap();
+        assert_eq!(out.status, Status::StoppedByObserver);
+        assert_eq!((out.t, out.y[0]), seen);
+        assert!(out.t >= 0.5 && out.t < 10.0);
+    }
 }
 
 #[test]
 fn max_steps_is_a_status_not_an_error() {
-    let mut s = oscillator();
-    let settings = Settings {
-        max_steps: 7,
-        ..Settings::default()
-    };
-    let out = integrate(
-        &mut s,
-        0.0,
-        &[1.0, 0.0],
-        100.0,
-        &[],
-        &settings,
-        &mut NoObserver,
-    )
-    .unwrap();
-    assert_eq!(out.status, Status::MaxStepsReached);
-    assert_eq!(out.stats.attempts(), 7);
-    assert!(out.t > 0.0 && out.t < 100.0);
-    // Default is generous (10 million), not 5000.
-    assert_eq!(Settings::default().max_steps, 10_000_000);
+    for method in METHODS {
+        let mut s = oscillator();
+        let settings = Settings {
+            max_steps: 7,
+            ..Settings::for_method(method)
+        };
+        let out = integrate(
+            &mut s,
+            0.0,
+            &[1.0, 0.0],
+            100.0,
+            &[],
+            &settings,
+            &mut NoObserver,
+        )
+        .unwrap();
+        assert_eq!(out.status, Status::MaxStepsReached);
+        assert_eq!(out.stats.attempts(), 7);
+        assert!(out.t > 0.0 && out.t < 100.0);
+        // Default is generous (10 million), not 5000.
+        assert_eq!(Settings::default().max_steps, 10_000_000);
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -421,23 +429,25 @@ impl OdeSystem for Failing {
 
 #[test]
 fn rhs_error_aborts_and_reports_its_time() {
-    let settings = Settings {
-        max_step: 0.01,
-        ..Settings::default()
-    };
-    let err = integrate(
-        &mut Failing,
-        0.0,
-        &[0.0],
-        1.0,
-        &[],
-        &settings,
-        &mut NoObserver,
-    )
-    .unwrap_err();
-    match err {
-        IntegrationError::Rhs { t, .. } => assert!(t > 0.3 && t <= 0.31, "t = {t}"),
-        other => panic!("unexpected {other:?}"),
+    for method in METHODS {
+        let settings = Settings {
+            max_step: 0.01,
+            ..Settings::for_method(method)
+        };
+        let err = integrate(
+            &mut Failing,
+            0.0,
+            &[0.0],
+            1.0,
+            &[],
+            &settings,
+            &mut NoObserver,
+        )
+        .unwrap_err();
+        match err {
+            IntegrationError::Rhs { t, .. } => assert!(t > 0.3 && t <= 0.31, "t = {t}"),
+            other => panic!("unexpected {other:?}"),
+        }
     }
 }
 
@@ -506,4 +516,136 @@ fn invalid_input_is_a_typed_error_naming_the_field() {
         &[0.5, 0.2],
         "breakpoint [1] = 0.2 s",
     );
+}
+
+/// A step whose error test passes but one of whose completing evaluations
+/// (DOP853's dense-output stage at t + 0.1 h) is not finite is rejected as
+/// non-finite and retried smaller; the result is still the closed form
+/// e^(−t) within 10 × rtol.
+#[test]
+fn a_non_finite_dense_output_stage_rejects_the_step() {
+    // NaN only at t = 0.1 exactly: the first trial step of h = 1 from 0
+    // evaluates its 14th stage (c = 0.1) there, no other stage does.
+    let mut s = sys(1, |t, y, dy| {
+        dy[0] = if t == 0.1 { f64::NAN } else { -y[0] };
+    });
+    let settings = Settings {
+        initial_step: Some(1.0),
+        ..settings_for(Method::Dop853, 1e-3, 1e-6)
+    };
+    let out = integrate(&mut s, 0.0, &[1.0], 3.0, &[], &settings, &mut NoObserver).unwrap();
+    assert_eq!(out.status, Status::Finished);
+    // One rejection, and it is the non-finite one: the first step passed
+    // its error test and failed at its completion.
+    assert_eq!(
+        (out.stats.rejected, out.stats.nonfinite_rejections),
+        (1, 1),
+        "{:?}",
+        out.stats
+    );
+    let exact = (-3.0f64).exp();
+    assert!(
+        (out.y[0] - exact).abs() <= 1e-2 * exact,
+        "{} vs {exact}",
+        out.y[0]
+    );
+}
+
+/// The `end_point_evaluated` contract, for both pairs: when the observer
+/// sees an accepted step, the last evaluation the hook announced was at
+/// exactly (t_new, y_new).
+#[test]
+fn the_end_point_hook_announces_each_accepted_step_end() {
+    struct Recording {
+        last: (f64, Vec<f64>),
+        announced: (f64, Vec<f64>),
+    }
+    impl OdeSystem for Recording {
+        type Error = Infallible;
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), Infallible> {
+            self.last = (t, y.to_vec());
+            dy[0] = y[1];
+            dy[1] = -OMEGA * OMEGA * y[0];
+            Ok(())
+        }
+        fn end_point_evaluated(&mut self) {
+            self.announced = self.last.clone();
+        }
+    }
+    for method in METHODS {
+        let sys = std::cell::RefCell::new(Recording {
+            last: (f64::NAN, vec![]),
+            announced: (f64::NAN, vec![]),
+        });
+        let mut steps = 0;
+        let mut obs = |st: &AcceptedStep<'_>| {
+            let s = sys.borrow();
+            assert_eq!(s.announced.0, st.t_new, "{method:?}");
+            assert_eq!(s.announced.1, st.y_new, "{method:?}");
+            steps += 1;
+            Control::Continue
+        };
+        let settings = settings_for(method, 1e-8, 1e-10);
+        // The hook may not borrow the cell while the integrator holds it.
+        struct Cell<'a>(&'a std::cell::RefCell<Recording>);
+        impl OdeSystem for Cell<'_> {
+            type Error = Infallible;
+            fn dim(&self) -> usize {
+                2
+            }
+            fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), Infallible> {
+                self.0.borrow_mut().rhs(t, y, dy)
+            }
+            fn end_point_evaluated(&mut self) {
+                self.0.borrow_mut().end_point_evaluated()
+            }
+        }
+        let mut cell = Cell(&sys);
+        let bps = [0.73];
+        let out = integrate(&mut cell, 0.0, &[1.0, 0.0], 2.0, &bps, &settings, &mut obs).unwrap();
+        assert_eq!(out.status, Status::Finished);
+        assert!(steps > 10, "{method:?}: {steps} steps");
+    }
+}
+
+/// DOP853's error estimate and controller against a second implementation:
+/// scipy 1.x's `solve_ivp(method="DOP853")` (Hairer's estimate, scipy's
+/// controller: safety 0.9, step ratio 0.2–10, no PI term, rtol = atol = tol)
+/// takes 63, 140 and 314 accepted steps on van der Pol (μ = 1, y0 = (2, 0),
+/// t in [0, 20]) at tol 1e-6, 1e-9, 1e-12. With the same constants hps must
+/// take the same number, ±1 for summation order in the estimate.
+#[test]
+fn dop853_takes_scipys_steps_with_scipys_controller() {
+    for (tol, scipy_accepted) in [(1e-6, 63), (1e-9, 140), (1e-12, 314)] {
+        let mut s = sys(2, |_t, y, dy| {
+            dy[0] = y[1];
+            dy[1] = (1.0 - y[0] * y[0]) * y[1] - y[0];
+        });
+        let settings = Settings {
+            safety: 0.9,
+            min_factor: 0.2,
+            max_factor: 10.0,
+            beta: 0.0,
+            ..settings_for(Method::Dop853, tol, tol)
+        };
+        let out = integrate(
+            &mut s,
+            0.0,
+            &[2.0, 0.0],
+            20.0,
+            &[],
+            &settings,
+            &mut NoObserver,
+        )
+        .unwrap();
+        assert_eq!(out.status, Status::Finished);
+        let got = out.stats.accepted as i64;
+        assert!(
+            (got - scipy_accepted).abs() <= 1,
+            "tol {tol:e}: {got} accepted steps, scipy {scipy_accepted}"
+        );
+    }
 }

@@ -457,7 +457,7 @@ impl<R: RoadProfile> hps_ode::OdeSystem for Driven<'_, R> {
 struct Recorder<'a, R> {
     /// The recorder's own copy of the driven model, for the samples.
     sys: Driven<'a, R>,
-    /// The integrator's workspace (see [`Driven::ws`]).
+    /// The internals at the last accepted step's end point (see [`Driven::end`]).
     last: Rc<RefCell<Box<Internals>>>,
     settings: &'a SimSettings,
     next_sample: usize,

@@ -26,6 +26,10 @@ mod error;
 /// fit targets (`table3` cells, `history`). Both ends included.
 pub const RUN_SPEED_KMH: (f64, f64) = (1.0, 200.0);
 
+/// Speeds (km/h) of a bump run on request: `simulate bump --speed-kmh` and
+/// the speed of a `table2` fit target. Both ends included.
+pub const BUMP_SPEED_KMH: (f64, f64) = (0.5, 60.0);
+
 mod exact;
 mod response;
 pub use response::{track_response, TrackResponse};

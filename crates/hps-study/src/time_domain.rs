@@ -107,8 +107,9 @@ pub enum Dynamics {
     /// replaces `sample_rate_hz` of the settings.
     Nonlinear(SimSettings),
     /// The linear model under this valve linearisation, integrated with
-    /// Dormand–Prince at rtol 1e-7 (atol 1e-10 m, m/s; × A_p for oil volumes
-    /// and flows), largest step 5 ms.
+    /// DOP853 at rtol 1e-7 (atol 1e-10 m, m/s; × A_p for oil volumes
+    /// and flows), largest step a quarter period of the road's highest
+    /// frequency, 20 ms at most.
     Linear(ValveLinearisation),
 }
 
@@ -275,7 +276,8 @@ pub fn time_domain_load_sharing(
         }
         Dynamics::Linear(valve) => {
             out.dynamics = format!("linear, {}", valve.describe());
-            match linear_run(model, valve, &inputs, first, n, fs)? {
+            let f_max_hz = protocol.band.n_max() * v;
+            match linear_run(model, valve, &inputs, first, n, fs, f_max_hz)? {
                 Ok(f) => {
                     out.status = "finished".into();
                     Some(f)
@@ -368,7 +370,8 @@ impl<R: RoadProfile> OdeSystem for LinearDriven<'_, R> {
 type Stopped = (String, f64);
 
 /// Total tyre forces of the linear model at samples `first .. first + n`
-/// (rate `fs`), or the integrator's status and time if it stopped early.
+/// (rate `fs`), or the integrator's status and time if it stopped early;
+/// `f_max_hz` is the road's highest frequency.
 fn linear_run<R: RoadProfile>(
     model: &Model,
     valve: &ValveLinearisation,
@@ -376,6 +379,7 @@ fn linear_run<R: RoadProfile>(
     first: usize,
     n: usize,
     fs: f64,
+    f_max_hz: f64,
 ) -> Result<Result<Vec<Vec<f64>>, Stopped>, StudyError> {
     let lin = linearise(model, valve, OutputSet::tyre_forces_only())?;
     let ss = &lin.state_space;
@@ -388,10 +392,12 @@ fn linear_run<R: RoadProfile>(
         atol: Tolerance::PerComponent(atol),
         // The linear model is smooth, so the 8th-order pair takes about half
         // the evaluations of Dormand–Prince here (measured on the study's
-        // road runs: 58-90 k against 118-148 k). Its steps reach about 12 ms;
-        // the band-limited road (at most 12.5 Hz at 90 km/h) has no feature
-        // shorter than 20 ms, and its ramp ends are breakpoints.
-        max_step: 2e-2,
+        // road runs: 58-90 k against 118-148 k). Its steps reach about 12 ms.
+        // The step limit only guards against stepping over road content: a
+        // quarter period of the band's highest frequency (20 ms for 12.5 Hz,
+        // 0.5 cycles/m at 90 km/h), 20 ms at most; the ramp ends are
+        // breakpoints.
+        max_step: (0.25 / f_max_hz).min(2e-2),
         ..Settings::for_method(Method::Dop853)
     };
     let row_major = |x: &faer::Mat<f64>| -> Vec<f64> {

@@ -36,7 +36,11 @@ where
 fn ranged_number((lo, hi, unit): lim::Range<f64>, t: &str) -> Result<f64, String> {
     match t.trim().parse::<f64>() {
         Ok(v) if v.is_finite() && lo <= v && v <= hi => Ok(v),
-        _ => Err(format!("`{t}`: expected a number from {lo} to {hi} {unit}")),
+        _ => Err(format!(
+            "`{t}`: expected a number from {} to {} {unit}",
+            crate::design::shown(lo),
+            crate::design::shown(hi)
+        )),
     }
 }
 
@@ -392,10 +396,10 @@ impl CoherenceArg {
         };
         let Some(track_m) = vehicle.road_track_spacing_m() else {
             if *arg != CoherenceArg::One {
-                anyhow::bail!(
+                return Err(crate::design::usage(format!(
                     "--coherence: vehicle {:?} is a half vehicle (one side on one track); a coherence of two tracks needs \"layout\": \"full\"",
                     vehicle.name
-                );
+                )));
             }
             return Ok(Some(hps_road::Coherence::One));
         };

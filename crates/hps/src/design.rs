@@ -21,7 +21,11 @@ pub mod lim {
         "km/h",
     );
     /// `simulate bump --speed-kmh`.
-    pub const BUMP_SPEED_KMH: Range<f64> = (0.5, 60.0, "km/h");
+    pub const BUMP_SPEED_KMH: Range<f64> = (
+        hps_study::BUMP_SPEED_KMH.0,
+        hps_study::BUMP_SPEED_KMH.1,
+        "km/h",
+    );
     pub const BUMP_HEIGHT_M: Range<f64> = (0.001, 0.5, "m");
     pub const BUMP_LENGTH_M: Range<f64> = (0.05, 20.0, "m");
     /// `--distance-m` (100 km at most).
@@ -64,7 +68,21 @@ where
 {
     move |s: &str| match s.trim().parse::<T>() {
         Ok(v) if lo <= v && v <= hi => Ok(v),
-        _ => Err(format!("expected a number from {lo} to {hi} {unit}")),
+        _ => Err(format!(
+            "expected a number from {} to {} {unit}",
+            shown(lo),
+            shown(hi)
+        )),
+    }
+}
+
+/// A range end as a message shows it: an integer as it is, any other number
+/// compactly ([`compact_number`]: `1e-12`, not `0.000000000001`).
+pub fn shown<T: std::fmt::Display>(x: T) -> String {
+    let text = x.to_string();
+    match text.parse::<f64>() {
+        Ok(v) if text.parse::<u64>().is_err() => compact_number(v),
+        _ => text,
     }
 }
 
@@ -99,15 +117,9 @@ pub fn check_samples(what: &str, duration_s: f64, rate_hz: f64, hint: &str) -> R
 }
 
 /// [`check_samples`] for a history streamed to a file: at most
-/// [`lim::MAX_STREAMED_SAMPLES`].
-pub fn check_streamed_samples(what: &str, duration_s: f64, rate_hz: f64) -> Result<()> {
-    check_sample_cap(
-        what,
-        duration_s,
-        rate_hz,
-        lim::MAX_STREAMED_SAMPLES,
-        SIMULATE_HINT,
-    )
+/// [`lim::MAX_STREAMED_SAMPLES`]; `hint` says what the run can change.
+pub fn check_streamed_samples(what: &str, duration_s: f64, rate_hz: f64, hint: &str) -> Result<()> {
+    check_sample_cap(what, duration_s, rate_hz, lim::MAX_STREAMED_SAMPLES, hint)
 }
 
 /// What a `simulate` run can change to stay under the sample cap.

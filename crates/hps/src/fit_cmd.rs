@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use hps_fit::calibrate::FitResult;
 use hps_fit::targets::{paper_targets, TargetFile};
-use hps_fit::{Calibration, FitSettings, Target, TargetSpec};
+use hps_fit::{Calibration, FitError, FitSettings, Target, TargetSpec};
 use hps_model::Vehicle;
 use hps_report::{Cell, Table};
 use serde::Serialize;
@@ -168,7 +168,11 @@ pub fn fit(
     targets: Vec<Target>,
     max_iterations: usize,
 ) -> Result<FitResult> {
-    let cal = Calibration::new(base, specs, targets)?;
+    // A bad --free is a usage error (exit 2), a bad target is not.
+    let cal = Calibration::new(base, specs, targets).map_err(|e| match e {
+        FitError::Parameter { .. } => crate::design::usage(e.to_string()),
+        other => other.into(),
+    })?;
     let mut s = FitSettings::default();
     s.lsq.max_iterations = max_iterations;
     Ok(cal.fit(&s)?)
@@ -321,7 +325,9 @@ pub fn run(a: Args) -> Result<()> {
     let mut choices = Vec::new();
     let result = if a.each_conductor_law {
         if file.conductors.is_empty() {
-            bail!("--each-conductor-law: the vehicle has no conductor");
+            return Err(crate::design::usage(
+                "--each-conductor-law: the vehicle has no conductor".into(),
+            ));
         }
         let mut fits = Vec::new();
         for f in [FrictionArg::Laminar, FrictionArg::AllRegime] {

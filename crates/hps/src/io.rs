@@ -271,7 +271,7 @@ pub fn exit(code: i32, message: Option<&str>) -> ! {
         undo(entries);
     }
     if let Some(m) = message {
-        let _ = writeln!(io::stderr().lock(), "{m}");
+        let _ = writeln!(io::stderr().lock(), "{}", crate::out::printable(m));
     }
     std::process::exit(code)
 }

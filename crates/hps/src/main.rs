@@ -37,7 +37,7 @@ fn main() {
         Err(e) => {
             let text = e.render().to_string();
             if e.use_stderr() {
-                let _ = write!(std::io::stderr().lock(), "{text}");
+                let _ = write!(std::io::stderr().lock(), "{}", out::printable(&text));
             } else {
                 // --help and --version go to stdout, which may be full.
                 out::print(&text);

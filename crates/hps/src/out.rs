@@ -11,6 +11,7 @@
 use std::io::Write;
 
 pub fn print(s: &str) {
+    let s = printable(s);
     let mut o = std::io::stdout().lock();
     if let Err(e) = o.write_all(s.as_bytes()).and_then(|_| o.flush()) {
         drop(o);
@@ -24,9 +25,55 @@ pub fn print(s: &str) {
     }
 }
 
+/// Whether `c` must not reach a terminal as it is: a control character
+/// other than newline and tab (an escape sequence would drive the terminal,
+/// a carriage return overwrite the line), or an invisible format or bidi
+/// character that reorders or hides text (U+200B–U+200F, U+2028–U+202E,
+/// U+2066–U+2069, U+FEFF).
+fn unprintable(c: char) -> bool {
+    (c.is_control() && c != '\n' && c != '\t')
+        || matches!(c, '\u{200B}'..='\u{200F}' | '\u{2028}'..='\u{202E}' | '\u{2066}'..='\u{2069}' | '\u{FEFF}')
+}
+
+/// `text` with every character that must not reach a terminal as it is
+/// written as its escape (`\u{1b}`). Text from the user (a file's name, a
+/// field of a vehicle or target file, serde's echo of an unknown key) can
+/// reach stdout and stderr; this is the one place it is made safe. Text
+/// without such characters is returned as it is.
+pub fn printable(text: &str) -> std::borrow::Cow<'_, str> {
+    if !text.chars().any(unprintable) {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 16);
+    for c in text.chars() {
+        if unprintable(c) {
+            out.extend(c.escape_unicode());
+        } else {
+            out.push(c);
+        }
+    }
+    std::borrow::Cow::Owned(out)
+}
+
 /// `println!` through [`print`].
 macro_rules! outln {
     () => { $crate::out::print("\n") };
     ($($t:tt)*) => { $crate::out::print(&format!("{}\n", format_args!($($t)*))) };
 }
 pub(crate) use outln;
+
+#[cfg(test)]
+mod tests {
+    use super::printable;
+
+    /// Escapes, carriage returns and bidi overrides are shown escaped;
+    /// newlines, tabs and ordinary Unicode pass (found by a hostile-input
+    /// sweep: an escape sequence in a vehicle field reached the terminal).
+    #[test]
+    fn only_characters_that_drive_a_terminal_are_escaped() {
+        assert_eq!(printable("a\u{1b}[2Jb\rc"), "a\\u{1b}[2Jb\\u{d}c");
+        assert_eq!(printable("x\u{202e}y"), "x\\u{202e}y");
+        let plain = "Üç dingilli kamyon\n\tF_t_M_n = 1.5e5 N";
+        assert!(matches!(printable(plain), std::borrow::Cow::Borrowed(p) if p == plain));
+    }
+}

@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use hps_linear::{linearise, modes, OutputSet};
 use hps_model::{solve_statics, Model, StaticCase, Vehicle};
 use hps_report::{Block, Cell, Page, Section, Table};
@@ -1252,7 +1252,7 @@ pub fn build_study(
 ) -> Result<Files> {
     if vehicle.layout == hps_model::vehicle::Layout::Full {
         if designs.is_some() || spectral_only {
-            bail!("hps report: --designs and --spectral-only apply to a half-layout vehicle; a full-layout report studies the files' own interconnections");
+            return Err(crate::design::usage("hps report: --designs and --spectral-only apply to a half-layout vehicle; a full-layout report studies the files' own interconnections".into()));
         }
         let base = law.apply(vehicle);
         let compare = compare.map(|(v, p)| (law.apply(v), p));
@@ -1261,7 +1261,10 @@ pub fn build_study(
         return Ok(files);
     }
     if compare.is_some() {
-        bail!("hps report: --compare applies to a full-layout vehicle (\"layout\": \"full\", MODEL.md 6)");
+        return Err(crate::design::usage(
+            "hps report: --compare applies to a full-layout vehicle (\"layout\": \"full\", MODEL.md 6)"
+                .into(),
+        ));
     }
     Ok(build(vehicle, source, spectral_only, law, designs, bar)?.0)
 }

@@ -156,11 +156,13 @@ pub fn bump_inputs(
     let bump = SpeedBump::new(height_m, length_m).context("--height-m / --length-m")?;
     let track = match width {
         BumpWidth::Both => None,
-        _ if model.n_tracks() == 1 => bail!(
-            "--side {}: vehicle {:?} is a half vehicle (one side on one track); a one-sided bump needs \"layout\": \"full\"",
-            if width == BumpWidth::Left { "left" } else { "right" },
-            model.vehicle.name
-        ),
+        _ if model.n_tracks() == 1 => {
+            return Err(crate::design::usage(format!(
+                "--side {}: vehicle {:?} is a half vehicle (one side on one track); a one-sided bump needs \"layout\": \"full\"",
+                if width == BumpWidth::Left { "left" } else { "right" },
+                model.vehicle.name
+            )))
+        }
         BumpWidth::Left => Some(0),
         BumpWidth::Right => Some(1),
     };
@@ -278,7 +280,12 @@ pub fn run(which: Which) -> Result<()> {
         Which::Bump(a) => {
             let (vehicle, model, s, _) = prepare(&a.common, a.speed_kmh)?;
             let (inputs, t_end) = bump_inputs(&model, a.speed_kmh, a.height_m, a.length_m, a.side)?;
-            check_streamed_samples("simulate bump", t_end, s.sample_rate_hz)?;
+            check_streamed_samples(
+                "simulate bump",
+                t_end,
+                s.sample_rate_hz,
+                "raise --speed-kmh or lower --sample-rate-hz",
+            )?;
             let markers = model
                 .axles
                 .iter()
@@ -346,6 +353,7 @@ pub fn run(which: Which) -> Result<()> {
                     "simulate road (measured profile)",
                     t_end,
                     s.sample_rate_hz,
+                    "use a shorter profile, raise --speed-kmh or lower --sample-rate-hz",
                 )?;
                 let caption = format!(
                     "{}: measured road {} at {:.0} km/h",
@@ -371,7 +379,12 @@ pub fn run(which: Which) -> Result<()> {
             };
             let coherence = crate::args::CoherenceArg::resolve(a.coherence.as_ref(), &vehicle)?;
             let (inputs, t_end) = road_inputs(&model, &spec, a.speed_kmh, coherence.as_ref())?;
-            check_streamed_samples("simulate road", t_end, s.sample_rate_hz)?;
+            check_streamed_samples(
+                "simulate road",
+                t_end,
+                s.sample_rate_hz,
+                crate::design::SIMULATE_HINT,
+            )?;
             let tracks = if model.n_tracks() == 2 {
                 let c = coherence
                     .clone()

@@ -743,7 +743,11 @@ fn bad_two_track_inputs_fail_with_the_flag_named_and_write_nothing() {
         args.extend_from_slice(&["--out", s(&out_dir)]);
         let o = hps(&args);
         let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        // A flag that does not apply to the vehicle is a usage error (exit
+        // 2, README "Input limits"); a bad or mismatched file exits 1.
+        let usage = needle.starts_with("--side") || needle.starts_with("is a half vehicle");
+        let code = if usage { 2 } else { 1 };
+        assert_eq!(o.status.code(), Some(code), "{args:?}: {err}");
         assert!(
             err.contains(needle),
             "{args:?}: expected `{needle}` in {err}"

@@ -182,14 +182,15 @@ fn bad_fit_input_is_named_and_nothing_is_written() {
         .to_string();
     let out_file = d.join("fitted.json");
     let start = fixture();
-    let check = |args: &[&str], needle: &str| {
+    // A bad --free is a usage error (exit 2); a bad target file exits 1.
+    let check_code = |args: &[&str], needle: &str, code: i32| {
         let mut a = vec!["fit", start.as_str()];
         a.extend_from_slice(args);
         let o = out_file.display().to_string();
         a.extend(["--out", &o]);
         let out = hps(&a);
         let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
         assert!(
             err.contains(needle),
             "{args:?}: expected `{needle}` in: {err}"
@@ -197,15 +198,18 @@ fn bad_fit_input_is_named_and_nothing_is_written() {
         assert!(!err.contains("panicked"), "{err}");
         assert!(!out_file.exists(), "{args:?} wrote a file");
     };
+    let check = |args: &[&str], needle: &str| check_code(args, needle, 1);
     // A path that names no field (and the keys it could have meant).
-    check(
+    check_code(
         &["--targets", &targets, "--free", "units[*].valve.aera_m2"],
         "has no field `aera_m2`",
+        2,
     );
     // Bounds outside the field's validity (LIMITS: 1e-4 to 10 Pa s).
-    check(
+    check_code(
         &["--targets", &targets, "--free", "oil.viscosity_pa_s=0,50"],
         "outside its validity",
+        2,
     );
     // An empty target set.
     std::fs::write(d.join("empty.json"), r#"{"targets": []}"#).unwrap();
