@@ -1,5 +1,36 @@
 //! Dense output: the continuous extension of one accepted step, for either pair (Shampine's 4th-order one for Dormand–Prince 5(4), Hairer's 7th-order one for DOP853).
 
+/// Writes the part both pairs' continuous extensions share into the first
+/// four coefficient vectors of `coeffs`: `c0 = y`, `c1 = Δy`,
+/// `c2 = h f0 − Δy`, `c3 = Δy − h f1 − c2` (`Δy = y1 − y`; the cubic Hermite
+/// interpolant of the step, Hairer's `CONTD5`/`CONTD8` rows 1–4), and
+/// returns the rest of `coeffs` for the pair's own higher rows.
+pub(crate) fn hermite_part<'c>(
+    h: f64,
+    y: &[f64],
+    y1: &[f64],
+    f0: &[f64],
+    f1: &[f64],
+    coeffs: &'c mut [f64],
+) -> &'c mut [f64] {
+    let n = y.len();
+    let (c0, rest) = coeffs.split_at_mut(n);
+    let (c1, rest) = rest.split_at_mut(n);
+    let (c2, rest) = rest.split_at_mut(n);
+    let (c3, rest) = rest.split_at_mut(n);
+    let ends = y.iter().zip(y1).zip(f0.iter().zip(f1));
+    let rows = (c0.iter_mut().zip(c1.iter_mut())).zip(c2.iter_mut().zip(c3.iter_mut()));
+    for (((&y, &y1), (&f0, &f1)), ((r0, r1), (r2, r3))) in ends.zip(rows) {
+        let ydiff = y1 - y;
+        let bspl = h * f0 - ydiff;
+        *r0 = y;
+        *r1 = ydiff;
+        *r2 = bspl;
+        *r3 = ydiff - h * f1 - bspl;
+    }
+    rest
+}
+
 /// The interpolating polynomial of one accepted step `[t_old, t_new]`.
 ///
 /// With `θ = (t − t_old)/h`, `h = t_new − t_old`, `θ₁ = 1 − θ` and coefficient

@@ -1,5 +1,6 @@
 //! The DOP853 pair (Hairer's `dop853`): an explicit Runge–Kutta method of order 8 with twelve stages and FSAL, the combined 5th/3rd-order error estimate and the 7th-order dense output (three more stages per accepted step).
 
+use crate::dense::hermite_part;
 use crate::dop853_tableau::{A, B, C, D, E3, E5};
 use crate::pair::{eval, Pair};
 use crate::settings::Settings;
@@ -22,6 +23,12 @@ pub(crate) struct Dop853 {
 impl Dop853 {
     fn stage(&self, j: usize) -> &[f64] {
         &self.k[j * self.n..(j + 1) * self.n]
+    }
+
+    /// Component `i` of `Σ_j w_j k_j` over the non-zero entries of `row`.
+    fn weighted(&self, row: &[(usize, f64)], i: usize) -> f64 {
+        let n = self.n;
+        row.iter().map(|&(j, w)| w * self.k[j * n + i]).sum()
     }
 
     /// `ys = y + h Σ_j a_j k_j` over the non-zero entries of `row`. The sum is
@@ -112,12 +119,9 @@ impl Pair for Dop853 {
         let n = self.n;
         let (mut e5, mut e3) = (0.0, 0.0);
         for i in 0..n {
-            let at = |row: &[(usize, f64)]| -> f64 {
-                row.iter().map(|&(j, a)| a * self.k[j * n + i]).sum()
-            };
             let sc = settings.atol.at(i) + settings.rtol.at(i) * y[i].abs().max(y1[i].abs());
-            e5 += (at(E5) / sc).powi(2);
-            e3 += (at(E3) / sc).powi(2);
+            e5 += (self.weighted(E5, i) / sc).powi(2);
+            e3 += (self.weighted(E3, i) / sc).powi(2);
         }
         // Hairer's `IF (DENO.LE.0) DENO = 1`: a zero estimate is a zero
         // error, and a NaN (overflowing stages) stays NaN, which the step
@@ -158,21 +162,10 @@ impl Pair for Dop853 {
                 return Ok(false);
             }
         }
-        let (c0, rest) = coeffs.split_at_mut(n);
-        let (c1, rest) = rest.split_at_mut(n);
-        let (c2, rest) = rest.split_at_mut(n);
-        let (c3, rest) = rest.split_at_mut(n);
-        c0.copy_from_slice(y);
-        for i in 0..n {
-            let ydiff = y1[i] - y[i];
-            let bspl = h * self.k[i] - ydiff;
-            c1[i] = ydiff;
-            c2[i] = bspl;
-            c3[i] = ydiff - h * self.k[END * n + i] - bspl;
-        }
+        let rest = hermite_part(h, y, y1, self.stage(0), self.stage(END), coeffs);
         for (row, out) in D.iter().zip(rest.chunks_exact_mut(n)) {
             for (i, o) in out.iter_mut().enumerate() {
-                *o = h * row.iter().map(|&(j, d)| d * self.k[j * n + i]).sum::<f64>();
+                *o = h * self.weighted(row, i);
             }
         }
         Ok(true)

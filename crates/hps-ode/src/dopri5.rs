@@ -1,5 +1,6 @@
 //! The Dormand–Prince 5(4) pair (Hairer's `dopri5`): seven stages with FSAL, the embedded 4th-order error estimate and Shampine's dense output.
 
+use crate::dense::hermite_part;
 use crate::pair::{eval, Pair};
 use crate::settings::Settings;
 use crate::solver::{IntegrationError, Stats};
@@ -149,25 +150,10 @@ impl Pair for Dopri5 {
         coeffs: &mut [f64],
         _stats: &mut Stats,
     ) -> Result<bool, IntegrationError<S::Error>> {
-        let n = self.n;
-        let (r1, rest) = coeffs.split_at_mut(n);
-        let (r2, rest) = rest.split_at_mut(n);
-        let (r3, rest) = rest.split_at_mut(n);
-        let (r4, r5) = rest.split_at_mut(n);
-        let ends = y.iter().zip(y1);
+        let r5 = hermite_part(h, y, y1, &self.k1, &self.k7, coeffs);
         let slopes = (self.k1.iter().zip(&self.k3).zip(&self.k4))
             .zip(self.k5.iter().zip(&self.k6).zip(&self.k7));
-        let rows = (r1.iter_mut().zip(r2.iter_mut()))
-            .zip(r3.iter_mut().zip(r4.iter_mut()).zip(r5.iter_mut()));
-        for (((&y, &y1), (((&k1, &k3), &k4), ((&k5, &k6), &k7))), ((c1, c2), ((c3, c4), c5))) in
-            ends.zip(slopes).zip(rows)
-        {
-            let ydiff = y1 - y;
-            let bspl = h * k1 - ydiff;
-            *c1 = y;
-            *c2 = ydiff;
-            *c3 = bspl;
-            *c4 = ydiff - h * k7 - bspl;
+        for (c5, (((&k1, &k3), &k4), ((&k5, &k6), &k7))) in r5.iter_mut().zip(slopes) {
             *c5 = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
         }
         Ok(true)
