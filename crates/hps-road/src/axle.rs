@@ -164,6 +164,7 @@ impl<R: RoadProfile> AxleInputs<R> {
 
     /// Writes the input under every axle at time `t` (s) into `out`, whose
     /// length must equal the number of axles. Does not allocate.
+    #[inline]
     pub fn inputs_into(&self, t: f64, out: &mut [RoadInput]) -> Result<(), RoadError> {
         if out.len() != self.axles.len() {
             return Err(RoadError::Length {
