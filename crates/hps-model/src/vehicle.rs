@@ -354,6 +354,16 @@ pub struct Limit {
     pub unit: &'static str,
 }
 
+/// Whether `c` is an invisible format or bidi character that hides or
+/// reorders text (U+200B–U+200F, U+2028–U+202E, U+2066–U+2069, U+FEFF). Names
+/// may not hold one, and the CLI escapes them on the terminal.
+pub fn hides_text(c: char) -> bool {
+    matches!(
+        c,
+        '\u{200B}'..='\u{200F}' | '\u{2028}'..='\u{202E}' | '\u{2066}'..='\u{2069}' | '\u{FEFF}'
+    )
+}
+
 /// Longest name (characters) of a vehicle, axle, unit, conductor or group.
 pub const MAX_NAME_CHARS: usize = 100;
 
@@ -576,25 +586,15 @@ impl Vehicle {
     /// groups') is printed on terminals and in SVG text: 1 to
     /// [`MAX_NAME_CHARS`] characters, none of them a control character (a
     /// newline would break a CSV header, an escape sequence drive the
-    /// terminal) or an invisible format or bidi character (U+200B–U+200F,
-    /// U+2028–U+202E, U+2066–U+2069, U+FEFF: they hide or reorder text). The
+    /// terminal) or an invisible format or bidi character ([`hides_text`]). The
     /// names of axles, units, conductors and groups are also CSV column
     /// names (`F_t_<axle>_n`), which are not quoted: no comma or double quote
     /// in them. Found by a hostile-input sweep.
     fn validate_names(&self) -> Result<(), VehicleError> {
-        let invisible = |c: char| {
-            c.is_control()
-                || matches!(
-                    c,
-                    '\u{200B}'..='\u{200F}'
-                        | '\u{2028}'..='\u{202E}'
-                        | '\u{2066}'..='\u{2069}'
-                        | '\u{FEFF}'
-                )
-        };
         let check = |field: String, name: &str, column: bool| {
             let n = name.chars().count();
-            let bad_char = |c: char| invisible(c) || (column && matches!(c, ',' | '"'));
+            let bad_char =
+                |c: char| c.is_control() || hides_text(c) || (column && matches!(c, ',' | '"'));
             if n == 0 || n > MAX_NAME_CHARS || name.chars().any(bad_char) {
                 // Shown escaped ({:?}), and an overlong one cut short.
                 let shown: String = name.chars().take(40).collect();

@@ -28,11 +28,9 @@ pub fn print(s: &str) {
 /// Whether `c` must not reach a terminal as it is: a control character
 /// other than newline and tab (an escape sequence would drive the terminal,
 /// a carriage return overwrite the line), or an invisible format or bidi
-/// character that reorders or hides text (U+200B–U+200F, U+2028–U+202E,
-/// U+2066–U+2069, U+FEFF).
+/// character ([`hps_model::vehicle::hides_text`]).
 fn unprintable(c: char) -> bool {
-    (c.is_control() && c != '\n' && c != '\t')
-        || matches!(c, '\u{200B}'..='\u{200F}' | '\u{2028}'..='\u{202E}' | '\u{2066}'..='\u{2069}' | '\u{FEFF}')
+    (c.is_control() && c != '\n' && c != '\t') || hps_model::vehicle::hides_text(c)
 }
 
 /// `text` with every character that must not reach a terminal as it is
