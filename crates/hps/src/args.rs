@@ -33,15 +33,8 @@ where
 
 /// `t` parsed as a number in `range`; the message names the token and the
 /// range with its unit.
-fn ranged_number((lo, hi, unit): lim::Range<f64>, t: &str) -> Result<f64, String> {
-    match t.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && lo <= v && v <= hi => Ok(v),
-        _ => Err(format!(
-            "`{t}`: expected a number from {} to {} {unit}",
-            crate::design::shown(lo),
-            crate::design::shown(hi)
-        )),
-    }
+fn ranged_number(range: lim::Range<f64>, t: &str) -> Result<f64, String> {
+    crate::design::ranged(range)(t).map_err(|e| format!("`{t}`: {e}"))
 }
 
 /// A `--designs` list: `unconnected` and/or conductor diameters in mm,
