@@ -322,7 +322,7 @@ pub fn second_order(
         damping[(k, k)] += conductor_resistance[c];
     }
     for (ui, up) in model.units.iter().enumerate() {
-        let kg = up.gas_pressure_slope();
+        let kg = up.gas.static_slope();
         let m = up.fp_inertance();
         let r = resistance[ui];
         // Seal friction acts on the stroke: δ = W_u q / A_p on the mechanical part.
@@ -619,7 +619,7 @@ fn build(
         let (mut cx, mut cd) = (zero_x(), zero_x());
         for k in 0..nq {
             let wk = so.w[(ui, k)];
-            cx[k] += up.gas_pressure_slope() * wk;
+            cx[k] += up.gas.static_slope() * wk;
             cd[k] += resistance[ui] * wk;
             if let Some(j) = massive_pos(k) {
                 cd[nq + j] += up.fp_inertance() * wk;
@@ -721,7 +721,7 @@ fn build(
         for (ui, up) in model.units.iter().enumerate() {
             let mut cx = zero_x();
             for k in 0..nq {
-                cx[k] = up.gas_pressure_slope() * so.w[(ui, k)];
+                cx[k] = up.gas.static_slope() * so.w[(ui, k)];
             }
             rows.push(OutputRow(
                 Signal::new(

@@ -92,6 +92,13 @@ const CHURCHILL_A: f64 = 2.457 * 0.9;
 const CHURCHILL_B: f64 = 37_530.0;
 /// Below this Reynolds number Churchill's φ equals 1 to double precision.
 const CHURCHILL_LAMINAR_RE: f64 = 600.0;
+/// Below this Reynolds number Churchill's φ is evaluated directly (powers of
+/// `Re` up to `Re^12` stay far from overflow: `(Re/8)^12 < 1e86`); above it,
+/// in logarithms.
+const CHURCHILL_DIRECT_RE: f64 = 1e8;
+/// Below this `s` the series `(1+s)^(1/12) = 1 + s/12 − 11 s²/288 + …` to
+/// three terms is exact to double precision (the next is `< 2e-20`).
+const CHURCHILL_SERIES_S: f64 = 1e-5;
 
 /// The compiled law of one conductor, SI.
 #[derive(Clone, Debug, PartialEq)]
@@ -118,6 +125,8 @@ pub struct ConductorLaw {
     g_c: f64,
     /// Weighting-function terms `(rate n_i ν/r², weight m_i)` (unsteady only).
     terms: Vec<(f64, f64)>,
+    /// `4 ρ / (π d μ)`, s/m³: the Reynolds number per unit flow.
+    reynolds_per_flow: f64,
 }
 
 impl ConductorLaw {
@@ -160,6 +169,7 @@ impl ConductorLaw {
             minor_loss,
             k_m: minor_loss * rho / (2.0 * area * area),
             g_c: PI * d.powi(4) / (128.0 * mu * l),
+            reynolds_per_flow: 4.0 * rho / (PI * d * mu),
         }
     }
 
@@ -188,7 +198,7 @@ impl ConductorLaw {
 
     /// Reynolds number `4 ρ |q| / (π d μ)` of the flow `q` (m³/s).
     pub fn reynolds(&self, q: f64) -> f64 {
-        4.0 * self.rho * q.abs() / (PI * self.diameter * self.mu)
+        self.reynolds_per_flow * q.abs()
     }
 
     /// Womersley number `r √(ω ρ / μ)` at angular frequency `omega` (rad/s).
@@ -206,6 +216,11 @@ impl ConductorLaw {
     // ---- quasi-steady friction ------------------------------------------
 
     /// `φ(Re) = f Re / 64 ≥ 1` and `Re φ'(Re)`.
+    ///
+    /// `φ = (1 + s)^(1/12)`, `s = (Re/8)^12 (A + B)^(−3/2)`, and
+    /// `Re s'(Re) = s (12 − 1.5 Re (ln(A + B))')` with
+    /// `Re (ln(A + B))' = 16 [(2.457·0.9 / u) A − B] / (A + B)`,
+    /// `u = 2.457·0.9 ln(Re/7)`.
     fn churchill_phi(re: f64) -> (f64, f64) {
         // s = (Re/8)^12 (A + B)^(−3/2) ≤ Re^36 / (8^12 · 37530^24) < 1e-20
         // below Re = 600, where φ = 1 + s/12 is 1 to double precision: the
@@ -213,7 +228,41 @@ impl ConductorLaw {
         if re < CHURCHILL_LAMINAR_RE {
             return (1.0, 0.0);
         }
-        // In logarithms so that nothing overflows.
+        if re < CHURCHILL_DIRECT_RE {
+            return Self::churchill_phi_direct(re);
+        }
+        Self::churchill_phi_logarithmic(re)
+    }
+
+    /// [`ConductorLaw::churchill_phi`] for `600 ≤ Re < 1e8` from the powers
+    /// themselves: one logarithm and one square root, and the series of
+    /// `(1 + s)^(1/12)` while `s < 1e-5` (up to Re ≈ 1 400), else one
+    /// `ln_1p` and one `exp`. The flow solve and the right-hand side call it
+    /// at every evaluation once a line leaves the laminar range.
+    fn churchill_phi_direct(re: f64) -> (f64, f64) {
+        let u = CHURCHILL_A * (re / 7.0).ln();
+        let a = u.powi(16);
+        let b = (CHURCHILL_B / re).powi(16);
+        let t = a + b;
+        let s = (re / 8.0).powi(12) / (t * t.sqrt());
+        let (phi, ratio) = if s < CHURCHILL_SERIES_S {
+            // φ and φ / (1 + s) = (1 + s)^(−11/12).
+            (
+                1.0 + s * (1.0 / 12.0 - s * (11.0 / 288.0 - s * (253.0 / 10368.0))),
+                1.0 - s * (11.0 / 12.0 - s * (253.0 / 288.0 - s * (8855.0 / 10368.0))),
+            )
+        } else {
+            let phi = (s.ln_1p() / 12.0).exp();
+            (phi, phi / (1.0 + s))
+        };
+        let dlab = 16.0 * (CHURCHILL_A / u * a - b) / t;
+        let re_ds = s * (12.0 - 1.5 * dlab);
+        (phi, re_ds * ratio / 12.0)
+    }
+
+    /// [`ConductorLaw::churchill_phi`] in logarithms, so that nothing
+    /// overflows at any `Re ≥ 600`.
+    fn churchill_phi_logarithmic(re: f64) -> (f64, f64) {
         let ln_re = re.ln();
         let u = CHURCHILL_A * (ln_re - 7f64.ln());
         let la = if u == 0.0 {
@@ -388,5 +437,34 @@ fn quad(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
     match hps_metrics::integrate(|x, out| out[0] = f(x), 1, a, b, &[], &config) {
         Ok(q) => q.values[0],
         Err(_) => f64::NAN,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ConductorLaw;
+
+    /// Second method: the direct evaluation of Churchill's φ and `Re φ'`
+    /// against the logarithmic one (the form that cannot overflow) on 4 000
+    /// log-spaced Re in [600, 1e8], across the series switch at s = 1e-5.
+    /// Tolerance: 1e-14 relative on φ and 1e-11 on `Re φ'`: both forms carry
+    /// the rounding of `s`, which the direct one raises to the 16th power
+    /// (16 × the rounding of `ln(Re/7)`) and the logarithmic one takes from an
+    /// exponential of an argument up to ~100.
+    #[test]
+    fn direct_churchill_matches_logarithmic_form() {
+        for i in 0..=4000 {
+            let re = 600.0 * (1e8f64 / 600.0).powf(i as f64 / 4000.0);
+            let (phi, dphi) = ConductorLaw::churchill_phi_direct(re);
+            let (phi_log, dphi_log) = ConductorLaw::churchill_phi_logarithmic(re);
+            assert!(
+                (phi - phi_log).abs() <= 1e-14 * phi_log,
+                "Re {re}: {phi} vs {phi_log}"
+            );
+            assert!(
+                (dphi - dphi_log).abs() <= 1e-11 * dphi_log.abs(),
+                "Re {re}: {dphi:e} vs {dphi_log:e}"
+            );
+        }
     }
 }

@@ -7,6 +7,7 @@
 //! file or terminal IO: the CLI reads the file and hands the text over.
 
 pub mod conductor;
+pub mod gas;
 pub mod kinematics;
 pub mod model;
 pub mod statics;
@@ -15,6 +16,7 @@ pub mod vehicle;
 pub mod womersley;
 
 pub use conductor::{ConductorLaw, Dynamics as ConductorDynamics, Friction as ConductorFriction};
+pub use gas::GasLaw;
 pub use kinematics::{Coordinate, Kinematics};
 pub use model::{
     AxleParams, ConductorParams, Internals, Model, ModelError, StateLayout, UnitParams,

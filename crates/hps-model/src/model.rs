@@ -7,6 +7,7 @@
 //! tyre force for lift-off) are rebuilt from the static values.
 
 use crate::conductor::ConductorLaw;
+use crate::gas::GasLaw;
 use crate::kinematics::{dot2, Kinematics};
 use crate::valve::ValveLaw;
 use crate::vehicle::{Vehicle, VehicleError};
@@ -40,20 +41,18 @@ pub struct UnitParams {
     pub axle: usize,
     /// Piston area A_p, m².
     pub area: f64,
-    /// Static gas volume V30, m³.
-    pub v30: f64,
-    /// Static absolute gas pressure P30, Pa.
-    pub p30: f64,
+    /// The gas spring (P30, V30, κ).
+    pub gas: GasLaw,
     /// Static gauge pressure of oil volume 1, P1_0, Pa.
     pub p10: f64,
     /// Static strut force F_0 = F_t0 − m_u g, N.
     pub f0: f64,
-    /// Polytropic index κ.
-    pub kappa: f64,
     /// Valve and floating-piston friction law from volume 1 to volume 2.
     pub valve: ValveLaw,
     /// Floating piston mass, kg.
     pub fp_mass: f64,
+    /// Its weight over the piston area, `M_fp g / A_p`, Pa.
+    pub fp_pressure: f64,
     /// Seal friction level, N, and smoothing velocity, m/s.
     pub seal_force: f64,
     pub seal_velocity: f64,
@@ -64,17 +63,7 @@ pub struct UnitParams {
 impl UnitParams {
     /// Gas stiffness of the unit alone, dF/dδ = κ P30 A_p² / V30, N/m.
     pub fn gas_stiffness(&self) -> f64 {
-        self.kappa * self.p30 * self.area * self.area / self.v30
-    }
-    /// dP3/dΔV_g at the static point, Pa/m³.
-    pub fn gas_pressure_slope(&self) -> f64 {
-        self.kappa * self.p30 / self.v30
-    }
-    /// Absolute gas pressure for a gas volume reduction `dv` (m³), Pa.
-    /// `None` if the gas volume is used up (`dv ≥ V30`).
-    pub fn gas_pressure(&self, dv: f64) -> Option<f64> {
-        let rem = self.v30 - dv;
-        (rem > 0.0).then(|| self.p30 * (self.kappa * (self.v30 / rem).ln()).exp())
+        self.gas.kappa * self.gas.p30 * self.area * self.area / self.gas.v30
     }
     /// Floating-piston inertia seen as a pressure per valve-flow rate, M_fp/A_p², Pa s²/m³.
     pub fn fp_inertance(&self) -> f64 {
@@ -229,6 +218,9 @@ pub struct Model {
     pub layout: StateLayout,
     /// True when any floating piston has mass (mass-matrix form).
     coupled_inertia: bool,
+    /// `1/m` of each velocity state: the mechanical inertias, then the
+    /// flow states' inertances (used without a mass matrix).
+    inverse_inertia: Vec<f64>,
     /// The algebraic conductors, by independent network.
     algebraic_networks: Vec<AlgebraicNetwork>,
     /// Per unit, the conductors that touch it with their incidence
@@ -583,14 +575,17 @@ impl Model {
                     name: u.name.clone(),
                     axle: dp.unit_station[ui],
                     area,
-                    v30: u.gas_volume_m3,
                     // (4) at rest: the gas also carries the floating piston's weight.
-                    p30: p10 + P_ATM + fp_mass * G / area,
+                    gas: GasLaw::new(
+                        p10 + P_ATM + fp_mass * G / area,
+                        u.gas_volume_m3,
+                        u.polytropic_index,
+                    ),
                     p10,
                     f0,
-                    kappa: u.polytropic_index,
                     valve: ValveLaw::new(&u.valve, area, &u.floating_piston.friction, rho, mu),
                     fp_mass,
+                    fp_pressure: fp_mass * G / area,
                     seal_force: u.seal_friction.force_n,
                     seal_velocity: u.seal_friction.smoothing_velocity_m_per_s,
                     stroke_limits: u.stroke_limits_m,
@@ -647,6 +642,10 @@ impl Model {
             n_terms: crate::womersley::WEIGHTING_TERMS.len(),
         };
         let coupled_inertia = units.iter().any(|u| u.fp_mass > 0.0);
+        let inverse_inertia = (kinematics.inertia.iter().copied())
+            .chain(layout.flow_states.iter().map(|&c| conductors[c].inertance))
+            .map(|m| 1.0 / m)
+            .collect();
         let algebraic_networks = AlgebraicNetwork::components(&conductors);
         let unit_ports = (0..units.len())
             .map(|u| {
@@ -670,6 +669,7 @@ impl Model {
             mu,
             layout,
             coupled_inertia,
+            inverse_inertia,
             algebraic_networks,
             unit_ports,
         })
@@ -798,7 +798,9 @@ impl Model {
 
     /// Evaluates every internal variable and the state derivative `dx` at state
     /// `x` with road heights `zr` (m) and road velocities `zr_dot` (m/s) under
-    /// each axle, measured from the static road.
+    /// each axle, measured from the static road. `dx` may stop before the
+    /// weighting-function states (length [`StateLayout::first_weighting`]):
+    /// a caller that steps those itself gets the rest without them.
     pub fn rhs(
         &self,
         x: &[f64],
@@ -835,11 +837,12 @@ impl Model {
             }
             ws.gas_dv[ui] = dv;
             ws.p3_abs[ui] = up
-                .gas_pressure(dv)
+                .gas
+                .pressure(dv)
                 .ok_or_else(|| ModelError::GasExhausted {
                     unit: up.name.clone(),
                     dv,
-                    v30: up.v30,
+                    v30: up.gas.v30,
                 })?;
         }
         // Conductor flows: states, or the root of the monotone algebraic equation.
@@ -878,11 +881,8 @@ impl Model {
                 ws.valve_flow_rate[ui] = 0.0;
             }
             self.generalised_forces(x, ws);
-            for (acc, m) in ws.acc.iter_mut().zip(&kin.inertia) {
-                *acc /= m;
-            }
-            for (k, &c) in lay.flow_states.iter().enumerate() {
-                ws.acc[nm + k] /= self.conductors[c].inertance;
+            for (acc, inv) in ws.acc.iter_mut().zip(&self.inverse_inertia) {
+                *acc *= inv;
             }
         }
         // Assemble ẋ.
@@ -892,7 +892,11 @@ impl Model {
         }
         let nv = lay.n_velocities();
         dx[nq..nq + nv].copy_from_slice(&ws.acc);
-        // Weighting-function states: ẏ_i = −(n_i ν/r²) y_i + m_i q̇.
+        // Weighting-function states: ẏ_i = −(n_i ν/r²) y_i + m_i q̇ (unless
+        // `dx` stops before them).
+        if dx.len() <= lay.first_weighting() {
+            return Ok(());
+        }
         for &c in &lay.unsteady {
             let k_flow = lay.flow(c).expect("unsteady conductors carry a flow state");
             let qdot = dx[k_flow];
@@ -908,7 +912,7 @@ impl Model {
     /// piston: P3 − P_atm − M_fp g / A_p, Pa (gauge).
     fn static_side_pressure(&self, u: usize, p3_abs: f64) -> f64 {
         let up = &self.units[u];
-        p3_abs - P_ATM - up.fp_mass * G / up.area
+        p3_abs - P_ATM - up.fp_pressure
     }
 
     /// Generalised forces on `[z, θ, z_u…, flow states…]` from the current P1

@@ -103,7 +103,7 @@ fn residual(model: &Model, case: &StaticCase, q: &[f64]) -> Option<Residual> {
             dv -= model.incidence(ui, c) * q[lay.volume(c)];
         }
         // At rest: no valve flow, so P1 balances the gas and the piston weight.
-        p1[ui] = up.gas_pressure(dv)? - P_ATM - up.fp_mass * G / up.area;
+        p1[ui] = up.gas.pressure(dv)? - P_ATM - up.fp_pressure;
         strut[ui] = up.area * p1[ui];
     }
     let tyre: Vec<f64> = model

@@ -1,20 +1,32 @@
 //! Cubic Hermite interpolation on one interval: the single piece of code both tabulated profiles use.
 
 /// Value and derivative at `θ ∈ [0, 1]` of the cubic on `[x0, x0 + h]` with
-/// values `z0, z1` and derivatives `s0, s1` at its ends (h in m, slopes in m/m).
+/// values `z0, z1` and derivatives `s0, s1` at its ends (h in m, `inv_h = 1/h`
+/// in 1/m, slopes in m/m).
+///
+/// Evaluated in the power form `z0 + θ (a1 + θ (a2 + θ a3))` of the Hermite
+/// cubic (`a1 = h s0`, `a2 = 3Δ − 2 a1 − h s1`, `a3 = a1 + h s1 − 2Δ`,
+/// `Δ = z1 − z0`), which needs no division and has a shorter chain of
+/// dependent operations than the basis-function form: the road is evaluated
+/// for every axle at every right-hand-side evaluation.
 #[inline]
-pub(crate) fn hermite(theta: f64, h: f64, z0: f64, s0: f64, z1: f64, s1: f64) -> (f64, f64) {
+pub(crate) fn hermite(
+    theta: f64,
+    h: f64,
+    inv_h: f64,
+    z0: f64,
+    s0: f64,
+    z1: f64,
+    s1: f64,
+) -> (f64, f64) {
     let t = theta;
-    let t2 = t * t;
-    let t3 = t2 * t;
-    let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
-    let h10 = t3 - 2.0 * t2 + t;
-    let h01 = -2.0 * t3 + 3.0 * t2;
-    let h11 = t3 - t2;
-    let z = h00 * z0 + h10 * h * s0 + h01 * z1 + h11 * h * s1;
-    let dz = (6.0 * t2 - 6.0 * t) * (z0 - z1) / h
-        + (3.0 * t2 - 4.0 * t + 1.0) * s0
-        + (3.0 * t2 - 2.0 * t) * s1;
+    let delta = z1 - z0;
+    let a1 = h * s0;
+    let b1 = h * s1;
+    let a2 = 3.0 * delta - 2.0 * a1 - b1;
+    let a3 = a1 + b1 - 2.0 * delta;
+    let z = z0 + t * (a1 + t * (a2 + t * a3));
+    let dz = (a1 + t * (2.0 * a2 + 3.0 * t * a3)) * inv_h;
     (z, dz)
 }
 
@@ -32,7 +44,7 @@ mod tests {
         for k in 0..=10 {
             let th = k as f64 / 10.0;
             let x = x0 + th * h;
-            let (z, s) = hermite(th, h, p(x0), dp(x0), p(x0 + h), dp(x0 + h));
+            let (z, s) = hermite(th, h, 1.0 / h, p(x0), dp(x0), p(x0 + h), dp(x0 + h));
             assert!((z - p(x)).abs() < 1e-13 && (s - dp(x)).abs() < 1e-13);
         }
     }

@@ -232,8 +232,17 @@ impl RoadProfile for MeasuredRoad {
         // First point strictly greater than x, minus one: x in [x_i, x_{i+1}).
         let i = self.x.partition_point(|&xi| xi <= x) - 1;
         let h = self.x[i + 1] - self.x[i];
-        let theta = (x - self.x[i]) / h;
-        hermite(theta, h, self.z[i], self.d[i], self.z[i + 1], self.d[i + 1])
+        let inv_h = 1.0 / h;
+        let theta = (x - self.x[i]) * inv_h;
+        hermite(
+            theta,
+            h,
+            inv_h,
+            self.z[i],
+            self.d[i],
+            self.z[i + 1],
+            self.d[i + 1],
+        )
     }
 
     fn kinks(&self) -> Vec<f64> {

@@ -337,7 +337,7 @@ impl RoadProfile for RandomRoad {
         let theta = u - i as f64;
         let [z0, s0] = self.nodes[i];
         let [z1, s1] = self.nodes[i + 1];
-        let (z, s) = hermite(theta, self.dx, z0, s0, z1, s1);
+        let (z, s) = hermite(theta, self.dx, self.inv_dx, z0, s0, z1, s1);
         (sign * z, sign * s)
     }
 }

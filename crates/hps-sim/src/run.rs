@@ -363,12 +363,13 @@ struct Driven<'a, R> {
     inputs: Vec<RoadInput>,
     zr: Vec<f64>,
     zr_dot: Vec<f64>,
+    /// The time `zr` and `zr_dot` are for (NaN before the first evaluation).
+    road_t: f64,
     /// The unsteady-friction states, stepped exactly outside the ODE
     /// (shared with the recorder, which reads them between accepted points).
     weighting: Rc<RefCell<Weighting>>,
-    /// The model's full state and derivative (ODE state + weighting states).
+    /// The model's full state (ODE state + weighting states).
     full: Vec<f64>,
-    dfull: Vec<f64>,
 }
 
 impl<'a, R: RoadProfile> Driven<'a, R> {
@@ -388,19 +389,23 @@ impl<'a, R: RoadProfile> Driven<'a, R> {
             inputs: vec![RoadInput::default(); na],
             zr: vec![0.0; na],
             zr_dot: vec![0.0; na],
+            road_t: f64::NAN,
             weighting,
             full: vec![0.0; n],
-            dfull: vec![0.0; n],
         }
     }
 
     fn eval(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
-        self.road
-            .inputs_into(t, &mut self.inputs)
-            .expect("buffer sized to the axles");
-        for (i, r) in self.inputs.iter().enumerate() {
-            self.zr[i] = r.height;
-            self.zr_dot[i] = r.velocity;
+        // Dormand–Prince evaluates its last two stages at the same time.
+        if t.to_bits() != self.road_t.to_bits() {
+            self.road
+                .inputs_into(t, &mut self.inputs)
+                .expect("buffer sized to the axles");
+            for (i, r) in self.inputs.iter().enumerate() {
+                self.zr[i] = r.height;
+                self.zr_dot[i] = r.velocity;
+            }
+            self.road_t = t;
         }
         let n_ode = x.len();
         if n_ode == self.full.len() {
@@ -413,15 +418,15 @@ impl<'a, R: RoadProfile> Driven<'a, R> {
         self.weighting
             .borrow()
             .states_at(t, x, &mut self.full[n_ode..]);
+        // The ODE state ends where the weighting states begin, so `dx` takes
+        // the model's derivative without them.
         self.model.rhs(
             &self.full,
             &self.zr,
             &self.zr_dot,
             &mut self.ws.borrow_mut(),
-            &mut self.dfull,
-        )?;
-        dx.copy_from_slice(&self.dfull[..n_ode]);
-        Ok(())
+            dx,
+        )
     }
 }
 
@@ -500,7 +505,7 @@ impl<R: RoadProfile> Recorder<'_, R> {
             if p < self.summary.min_p1_abs[u].0 {
                 self.summary.min_p1_abs[u] = (p, t);
             }
-            let frac = (up.v30 - ws.gas_dv[u]) / up.v30;
+            let frac = (up.gas.v30 - ws.gas_dv[u]) / up.gas.v30;
             self.summary.min_gas_fraction[u] = self.summary.min_gas_fraction[u].min(frac);
             if frac < self.settings.gas_margin && self.bottomed.is_none() {
                 self.bottomed = Some((up.name.clone(), t));

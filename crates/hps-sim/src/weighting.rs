@@ -64,7 +64,8 @@ fn phi12(z: f64) -> (f64, f64, f64) {
             0.5 - z / 6.0 + z * z / 24.0,
         )
     } else {
-        (1.0 - em, em / z, (z - em) / (z * z))
+        let inv = 1.0 / z;
+        (1.0 - em, em * inv, (z - em) * inv * inv)
     }
 }
 

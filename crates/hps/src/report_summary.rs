@@ -280,11 +280,16 @@ pub fn summary_section(inp: &SummaryInputs<'_>) -> Section {
             }),
         peaks_of(&Design::Unconnected),
     ) {
+        let deviation = max(&kerb_connected);
+        let kerb = if deviation == 0.0 {
+            "1 to double precision".to_string()
+        } else {
+            format!("within {deviation:.1e} of 1")
+        };
         why.push(format!(
-            "Static sharing: a conductor equalises the {group}'s static loads (kerb load-sharing coefficient within {:.1e} \
-             of 1 for every connected design) and evens out slow loads: over the bump the {group} axles peak at {} kN with \
+            "Static sharing: a conductor equalises the {group}'s static loads (kerb load-sharing coefficient {kerb} \
+             for every connected design) and evens out slow loads: over the bump the {group} axles peak at {} kN with \
              {} against {unc_peaks} kN unconnected.",
-            max(&kerb_connected),
             peaks_of(&big.design_value).unwrap_or_default(),
             big.design
         ));

@@ -31,8 +31,9 @@ fn energy(m: &Model, x: &[f64]) -> f64 {
         let stroke = zu - x[0] - a.lever * x[1];
         let dv = u.area * stroke;
         // (V30/(V30−ΔV))^{κ−1} − 1 without cancellation.
-        let ratio_m1 = ((u.kappa - 1.0) * -(-dv / u.v30).ln_1p()).exp_m1();
-        e += u.p30 * u.v30 / (u.kappa - 1.0) * ratio_m1 - P_ATM * dv;
+        let g = &u.gas;
+        let ratio_m1 = ((g.kappa - 1.0) * -(-dv / g.v30).ln_1p()).exp_m1();
+        e += g.p30 * g.v30 / (g.kappa - 1.0) * ratio_m1 - P_ATM * dv;
     }
     e
 }
