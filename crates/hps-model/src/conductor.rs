@@ -236,7 +236,7 @@ impl ConductorLaw {
 
     /// [`ConductorLaw::churchill_phi`] for `600 ≤ Re < 1e8` from the powers
     /// themselves: one logarithm and one square root, and the series of
-    /// `(1 + s)^(1/12)` while `s < 1e-5` (up to Re ≈ 1 400), else one
+    /// `(1 + s)^(1/12)` while `s < 1e-5` (up to Re ≈ 1 630), else one
     /// `ln_1p` and one `exp`. The flow solve and the right-hand side call it
     /// at every evaluation once a line leaves the laminar range.
     fn churchill_phi_direct(re: f64) -> (f64, f64) {
@@ -447,10 +447,11 @@ mod tests {
     /// Second method: the direct evaluation of Churchill's φ and `Re φ'`
     /// against the logarithmic one (the form that cannot overflow) on 4 000
     /// log-spaced Re in [600, 1e8], across the series switch at s = 1e-5.
-    /// Tolerance: 1e-14 relative on φ and 1e-11 on `Re φ'`: both forms carry
-    /// the rounding of `s`, which the direct one raises to the 16th power
-    /// (16 × the rounding of `ln(Re/7)`) and the logarithmic one takes from an
-    /// exponential of an argument up to ~100.
+    /// Tolerance: 1e-14 relative on φ and 1e-11 on `Re φ'`, set by the
+    /// logarithmic form, which takes `s` from an exponential of an argument up
+    /// to ~100 (a review's 50-digit check on this grid found it off by up to
+    /// 4.6e-15 on φ and 5.3e-14 on `Re φ'`, the direct form by 1.5e-15 and
+    /// 2.5e-15).
     #[test]
     fn direct_churchill_matches_logarithmic_form() {
         for i in 0..=4000 {

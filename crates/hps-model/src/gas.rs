@@ -1,22 +1,21 @@
 //! The gas spring of one HP unit: a polytropic charge `P V^κ = P30 V30^κ`
 //! (MODEL.md §3.2).
 
-/// Degree of the power series of `(1 − x)^(−κ)` the fast path sums.
+/// Number of terms (degree 15) of the power series of `(1 − x)^(−κ)` the
+/// fast path sums.
 const SERIES_TERMS: usize = 16;
 /// Largest `|x| = |ΔV_g| / V30` of the series path. Its truncation error is
 /// below `c_16 x^16 / (1 − 2x) ≤ 17 · 16^−16 · 8/7 ≈ 1.1e−18` relative for
 /// `κ ≤ 2` (the vehicle file's range; `c_k ≤ k + 1` there).
 const SERIES_X_MAX: f64 = 1.0 / 16.0;
 
-/// Polytropic gas law of one unit's gas volume, SI.
+/// Polytropic gas law of one unit's gas volume, SI. Its parameters are
+/// read-only (the series is derived from them once).
 #[derive(Clone, Debug)]
 pub struct GasLaw {
-    /// Static absolute gas pressure P30, Pa.
-    pub p30: f64,
-    /// Static gas volume V30, m³.
-    pub v30: f64,
-    /// Polytropic index κ (1 isothermal … 1.4 adiabatic air or nitrogen).
-    pub kappa: f64,
+    p30: f64,
+    v30: f64,
+    kappa: f64,
     /// `1 / V30`, 1/m³.
     inv_v30: f64,
     /// `c_k` of `(1 − x)^(−κ) = Σ c_k x^k`: `c_0 = 1`, `c_k = c_{k−1} (κ + k − 1) / k`.
@@ -38,6 +37,21 @@ impl GasLaw {
         }
     }
 
+    /// Static absolute gas pressure P30, Pa.
+    pub fn p30(&self) -> f64 {
+        self.p30
+    }
+
+    /// Static gas volume V30, m³.
+    pub fn v30(&self) -> f64 {
+        self.v30
+    }
+
+    /// Polytropic index κ (1 isothermal … 1.4 adiabatic air or nitrogen).
+    pub fn kappa(&self) -> f64 {
+        self.kappa
+    }
+
     /// dP3/dΔV_g at the static point, `κ P30 / V30`, Pa/m³.
     pub fn static_slope(&self) -> f64 {
         self.kappa * self.p30 / self.v30
@@ -47,13 +61,14 @@ impl GasLaw {
     /// reduction `dv` (m³), Pa; `None` if the gas volume is used up
     /// (`dv ≥ V30`).
     ///
-    /// Within `|ΔV_g| ≤ V30/16` (every road run stays there; a unit that
-    /// moves the gas more is near bottoming out) it sums the binomial series
-    /// of `(1 − x)^(−κ)`, `x = ΔV_g/V30`, in Estrin's scheme: about twenty
-    /// multiplications and additions in four dependent levels instead of a
-    /// logarithm and an exponential, to a few roundings (tested against
-    /// closed forms). The right-hand side evaluates this for every unit at
-    /// every stage. Elsewhere it is `exp(κ ln(V30/(V30 − ΔV_g)))`.
+    /// Within `|ΔV_g| ≤ V30/16` (the study's random-road runs stay there:
+    /// at least 94 % of the gas volume is left on class A at 90 km/h) it sums
+    /// the binomial series of `(1 − x)^(−κ)`, `x = ΔV_g/V30`, in Estrin's
+    /// scheme: about thirty multiplications and additions in eight dependent
+    /// levels instead of a logarithm and an exponential, to a few roundings
+    /// (tested against closed forms). The right-hand side evaluates this for
+    /// every unit at every stage. Larger strokes (the speed bump moves up to
+    /// a third of V30) take `exp(κ ln(V30/(V30 − ΔV_g)))`.
     #[inline]
     pub fn pressure(&self, dv: f64) -> Option<f64> {
         let x = dv * self.inv_v30;

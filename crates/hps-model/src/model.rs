@@ -51,7 +51,9 @@ pub struct UnitParams {
     pub valve: ValveLaw,
     /// Floating piston mass, kg.
     pub fp_mass: f64,
-    /// Its weight over the piston area, `M_fp g / A_p`, Pa.
+    /// Its weight over the piston area, `M_fp g / A_p`, Pa (derived from
+    /// `fp_mass` and `area` by `Model::new`; the model's parameters are not
+    /// to be changed after it is built).
     pub fp_pressure: f64,
     /// Seal friction level, N, and smoothing velocity, m/s.
     pub seal_force: f64,
@@ -63,7 +65,7 @@ pub struct UnitParams {
 impl UnitParams {
     /// Gas stiffness of the unit alone, dF/dδ = κ P30 A_p² / V30, N/m.
     pub fn gas_stiffness(&self) -> f64 {
-        self.gas.kappa * self.gas.p30 * self.area * self.area / self.gas.v30
+        self.gas.kappa() * self.gas.p30() * self.area * self.area / self.gas.v30()
     }
     /// Floating-piston inertia seen as a pressure per valve-flow rate, M_fp/A_p², Pa s²/m³.
     pub fn fp_inertance(&self) -> f64 {
@@ -842,7 +844,7 @@ impl Model {
                 .ok_or_else(|| ModelError::GasExhausted {
                     unit: up.name.clone(),
                     dv,
-                    v30: up.gas.v30,
+                    v30: up.gas.v30(),
                 })?;
         }
         // Conductor flows: states, or the root of the monotone algebraic equation.

@@ -50,7 +50,7 @@ fn equilibrium_balances_forces_and_moments() {
         assert!((m.x_g - xg).abs() < 1e-12);
         // Static pressures: P30 = F0/A + P_atm.
         for u in &m.units {
-            assert!((u.gas.p30 - (u.f0 / u.area + P_ATM)).abs() < 1e-6);
+            assert!((u.gas.p30() - (u.f0 / u.area + P_ATM)).abs() < 1e-6);
         }
     }
 }
@@ -62,7 +62,9 @@ fn floating_piston_weight_raises_the_static_gas_pressure() {
     v.units[0].floating_piston.mass_kg = 3.0;
     let m = Model::new(&v).unwrap();
     let base = Model::new(&paper()).unwrap();
-    assert!((m.units[0].gas.p30 - base.units[0].gas.p30 - 3.0 * G / m.units[0].area).abs() < 1e-6);
+    assert!(
+        (m.units[0].gas.p30() - base.units[0].gas.p30() - 3.0 * G / m.units[0].area).abs() < 1e-6
+    );
     let ws = m.internals(&m.equilibrium(), &[0.0; 3], &[0.0; 3]).unwrap();
     assert!((ws.p1[0] - base.units[0].p10).abs() < 1e-6);
 }
@@ -75,7 +77,7 @@ fn gas_follows_the_polytropic_law() {
     x[m.layout.z_u(0)] = 0.01;
     let ws = m.internals(&x, &[0.0; 3], &[0.0; 3]).unwrap();
     let u = &m.units[0];
-    let expected = u.gas.p30 * (u.gas.v30 / (u.gas.v30 - u.area * 0.01)).powf(u.gas.kappa);
+    let expected = u.gas.p30() * (u.gas.v30() / (u.gas.v30() - u.area * 0.01)).powf(u.gas.kappa());
     assert!((ws.p3_abs[0] - expected).abs() < 1e-9 * expected);
 }
 

@@ -397,7 +397,7 @@ impl<'a, R: RoadProfile> Driven<'a, R> {
 
     fn eval(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
         // Dormand–Prince evaluates its last two stages at the same time.
-        if t.to_bits() != self.road_t.to_bits() {
+        if t != self.road_t {
             self.road
                 .inputs_into(t, &mut self.inputs)
                 .expect("buffer sized to the axles");
@@ -505,7 +505,7 @@ impl<R: RoadProfile> Recorder<'_, R> {
             if p < self.summary.min_p1_abs[u].0 {
                 self.summary.min_p1_abs[u] = (p, t);
             }
-            let frac = (up.gas.v30 - ws.gas_dv[u]) / up.gas.v30;
+            let frac = (up.gas.v30() - ws.gas_dv[u]) / up.gas.v30();
             self.summary.min_gas_fraction[u] = self.summary.min_gas_fraction[u].min(frac);
             if frac < self.settings.gas_margin && self.bottomed.is_none() {
                 self.bottomed = Some((up.name.clone(), t));

@@ -143,7 +143,7 @@ impl Linearised {
                 .map(|(u, r)| UnitPoint {
                     name: u.name.clone(),
                     static_gauge_pressure_p1_pa: u.p10,
-                    static_gas_pressure_p3_abs_pa: u.gas.p30,
+                    static_gas_pressure_p3_abs_pa: u.gas.p30(),
                     static_strut_force_n: u.f0,
                     gas_stiffness_n_per_m: u.gas_stiffness(),
                     valve_resistance_pa_s_per_m3: *r,
@@ -227,7 +227,7 @@ pub fn run(args: Args) -> Result<()> {
             "  {:<6} {:>12.4} {:>12.4} {:>12.3} {:>12.3} {:>14.1}",
             u.name,
             u.p10 * 1e-6,
-            u.gas.p30 * 1e-6,
+            u.gas.p30() * 1e-6,
             ws.strut_force[model.units.iter().position(|x| x.name == u.name).unwrap()] * 1e-3,
             ws.tyre_force[u.axle] * 1e-3,
             u.gas_stiffness() * 1e-3

@@ -322,8 +322,8 @@ pub(crate) fn equilibrium_table(m: &Model) -> Result<Table> {
             Cell::Num(a.f_t0 * 1e-3),
             Cell::Num(u.f0 * 1e-3),
             Cell::Num(u.p10 * 1e-6),
-            Cell::Num(u.gas.p30 * 1e-6),
-            Cell::Num(u.gas.v30 * 1e3),
+            Cell::Num(u.gas.p30() * 1e-6),
+            Cell::Num(u.gas.v30() * 1e3),
             Cell::Num(u.gas_stiffness() * 1e-3),
             Cell::Num(a.lever),
         ])?;

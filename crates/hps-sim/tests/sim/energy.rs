@@ -32,8 +32,8 @@ fn energy(m: &Model, x: &[f64]) -> f64 {
         let dv = u.area * stroke;
         // (V30/(V30−ΔV))^{κ−1} − 1 without cancellation.
         let g = &u.gas;
-        let ratio_m1 = ((g.kappa - 1.0) * -(-dv / g.v30).ln_1p()).exp_m1();
-        e += g.p30 * g.v30 / (g.kappa - 1.0) * ratio_m1 - P_ATM * dv;
+        let ratio_m1 = ((g.kappa() - 1.0) * -(-dv / g.v30()).ln_1p()).exp_m1();
+        e += g.p30() * g.v30() / (g.kappa() - 1.0) * ratio_m1 - P_ATM * dv;
     }
     e
 }

@@ -135,7 +135,7 @@ fn a_bottoming_run_reports_its_unit_and_time() {
     for (u, up) in m.units.iter().enumerate() {
         let k = full.histories.stroke[u]
             .iter()
-            .position(|&s| up.area * s > (1.0 - margin) * up.gas.v30);
+            .position(|&s| up.area * s > (1.0 - margin) * up.gas.v30());
         if let Some(k) = k {
             if full.histories.time[k] < first {
                 (first, unit) = (full.histories.time[k], u);
