@@ -1,5 +1,5 @@
 //! The gas spring of one HP unit: a polytropic charge `P V^κ = P30 V30^κ`
-//! (MODEL.md §3.2).
+//! (MODEL.md §3.3, the paper's (1)–(3)).
 
 /// Number of terms (degree 15) of the power series of `(1 − x)^(−κ)` the
 /// fast path sums.
