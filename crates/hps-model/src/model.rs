@@ -67,6 +67,12 @@ impl UnitParams {
     pub fn gas_stiffness(&self) -> f64 {
         self.gas.kappa() * self.gas.p30() * self.area * self.area / self.gas.v30()
     }
+    /// P1 that balances the gas at absolute pressure `p3_abs` through a
+    /// still valve and a still floating piston: P3 − P_atm − M_fp g / A_p,
+    /// Pa (gauge).
+    pub fn still_side_pressure(&self, p3_abs: f64) -> f64 {
+        p3_abs - P_ATM - self.fp_pressure
+    }
     /// Floating-piston inertia seen as a pressure per valve-flow rate, M_fp/A_p², Pa s²/m³.
     pub fn fp_inertance(&self) -> f64 {
         self.fp_mass / (self.area * self.area)
@@ -573,13 +579,14 @@ impl Model {
                 let area = u.piston_area_m2;
                 let p10 = f0 / area;
                 let fp_mass = u.floating_piston.mass_kg;
+                let fp_pressure = fp_mass * G / area;
                 UnitParams {
                     name: u.name.clone(),
                     axle: dp.unit_station[ui],
                     area,
                     // (4) at rest: the gas also carries the floating piston's weight.
                     gas: GasLaw::new(
-                        p10 + P_ATM + fp_mass * G / area,
+                        p10 + P_ATM + fp_pressure,
                         u.gas_volume_m3,
                         u.polytropic_index,
                     ),
@@ -587,7 +594,7 @@ impl Model {
                     f0,
                     valve: ValveLaw::new(&u.valve, area, &u.floating_piston.friction, rho, mu),
                     fp_mass,
-                    fp_pressure: fp_mass * G / area,
+                    fp_pressure,
                     seal_force: u.seal_friction.force_n,
                     seal_velocity: u.seal_friction.smoothing_velocity_m_per_s,
                     stroke_limits: u.stroke_limits_m,
@@ -862,7 +869,7 @@ impl Model {
             }
             ws.valve_flow[ui] = q;
             // P1 without the floating-piston inertia term, which is added below.
-            ws.p1[ui] = self.static_side_pressure(ui, ws.p3_abs[ui]) + up.valve.pressure_drop(q);
+            ws.p1[ui] = up.still_side_pressure(ws.p3_abs[ui]) + up.valve.pressure_drop(q);
         }
         // Tyres.
         for (ai, a) in self.axles.iter().enumerate() {
@@ -908,13 +915,6 @@ impl Model {
             }
         }
         Ok(())
-    }
-
-    /// P1 that balances the gas through a still valve and a still floating
-    /// piston: P3 − P_atm − M_fp g / A_p, Pa (gauge).
-    fn static_side_pressure(&self, u: usize, p3_abs: f64) -> f64 {
-        let up = &self.units[u];
-        p3_abs - P_ATM - up.fp_pressure
     }
 
     /// Generalised forces on `[z, θ, z_u…, flow states…]` from the current P1
@@ -1038,8 +1038,8 @@ impl Model {
         let (i, j) = (cd.from, cd.to);
         let (ai, aj) = (self.base_valve_flow(ws, i), self.base_valve_flow(ws, j));
         let (pi, pj) = (
-            self.static_side_pressure(i, ws.p3_abs[i]),
-            self.static_side_pressure(j, ws.p3_abs[j]),
+            self.units[i].still_side_pressure(ws.p3_abs[i]),
+            self.units[j].still_side_pressure(ws.p3_abs[j]),
         );
         let (vi, vj) = (&self.units[i].valve, &self.units[j].valve);
         // g(q) increasing; q leaves unit i (its valve flow falls) and enters j.
@@ -1071,7 +1071,7 @@ impl Model {
             hess,
         } = &mut sc;
         for (k, &u) in comp.units.iter().enumerate() {
-            pbase[k] = self.static_side_pressure(u, ws.p3_abs[u]);
+            pbase[k] = self.units[u].still_side_pressure(ws.p3_abs[u]);
             base[k] = self.base_valve_flow(ws, u);
         }
         // Local incidence: conductor k leaves unit from[k] and enters to[k].

@@ -10,7 +10,7 @@ use faer::Mat;
 
 use crate::kinematics::dot;
 use crate::model::Model;
-use crate::{G, P_ATM};
+use crate::G;
 
 /// What differs from the design point.
 #[derive(Clone, Debug, PartialEq)]
@@ -103,7 +103,7 @@ fn residual(model: &Model, case: &StaticCase, q: &[f64]) -> Option<Residual> {
             dv -= model.incidence(ui, c) * q[lay.volume(c)];
         }
         // At rest: no valve flow, so P1 balances the gas and the piston weight.
-        p1[ui] = up.gas.pressure(dv)? - P_ATM - up.fp_pressure;
+        p1[ui] = up.still_side_pressure(up.gas.pressure(dv)?);
         strut[ui] = up.area * p1[ui];
     }
     let tyre: Vec<f64> = model
